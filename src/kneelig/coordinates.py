@@ -1,0 +1,142 @@
+r"""kneelig's one coordinate convention, and the map to Pinocchio's joint coordinates.
+
+The sagittal plane has its origin at the ankle O, X anterior (the way the subject faces) and
+Y up. The generalized coordinates are :math:`q = [\theta_1, \theta_2, \theta_3, x]`
+(rad, rad, rad, m)::
+
+              D  shoulder
+             /
+            /  trunk: (sin θ3, cos θ3), θ3 > 0 leans forward
+           /
+          C  hip ____
+           \  |θ3  Y (up)
+            \ |    ^
+             \|    |
+     thigh:   \  θ2 > 0: knee in front of hip;  u2 = (-sin θ2, cos θ2)
+               \
+                B  = A + x u1   (x: ligament distraction, < 0 means overlap)
+                A  knee, A = O + l1 u1
+               /
+              /   shank: u1 = (sin θ1, cos θ1), θ1 > 0: knee in front of ankle
+             /
+            O  ankle --------> X (anterior)
+
+- shank COM = O + r1 u1, knee A = O + l1 u1;
+- thigh: B = A + x u1, COM = B + r2 u2, hip C = B + l2 u2;
+- trunk: COM = C + r3 (sin θ3, cos θ3), shoulder D = C + l3 (sin θ3, cos θ3);
+- knee flexion = θ1 + θ2, hip flexion = θ2 + θ3; upright stance is q = 0, and the paper's
+  crouch (30°, 55°, 33°) has all three angles positive.
+
+In 3-D (the URDF, Pinocchio and the viewer) the sagittal plane is the world's x-z plane: world
+x = X (anterior), world z = Y (up), world y points to the subject's left. The URDF's joints are,
+in Pinocchio's order:
+
+==================  ===========  ==========  ==============================
+joint               type         axis        coordinate
+==================  ===========  ==========  ==============================
+``ankle``           revolute     +y          θ1
+``knee_ligament``   prismatic    +z (shank)  x
+``knee``            revolute     -y          θ1 + θ2 (knee flexion)
+``hip``             revolute     +y          θ2 + θ3 (hip flexion)
+==================  ===========  ==========  ==============================
+
+so that :math:`q_{pin} = T q` and :math:`v_{pin} = T \dot q` with the constant matrix :data:`T`.
+Because the map is linear and constant, the equations of motion transform covariantly:
+:math:`M = T^\top M_{pin} T`, :math:`C = T^\top C_{pin} T`, :math:`G = T^\top G_{pin}`, and a
+generalized force :math:`Q` in the paper's coordinates is the joint torque
+:math:`\tau_{pin} = T^{-\top} Q`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .anthropometry import Segment
+
+T: NDArray[np.float64] = np.array(
+    [
+        [1.0, 0.0, 0.0, 0.0],  # ankle = θ1
+        [0.0, 0.0, 0.0, 1.0],  # knee_ligament = x
+        [1.0, 1.0, 0.0, 0.0],  # knee = θ1 + θ2
+        [0.0, 1.0, 1.0, 0.0],  # hip = θ2 + θ3
+    ]
+)
+"""Constant map from the paper's coordinates to Pinocchio's: q_pin = T q."""
+T.setflags(write=False)
+
+T_INV: NDArray[np.float64] = np.round(np.linalg.inv(T))
+"""Inverse of :data:`T`: q = T_INV q_pin (exact: its entries are 0 and ±1)."""
+T_INV.setflags(write=False)
+
+JOINT_NAMES = ("ankle", "knee_ligament", "knee", "hip")
+"""The URDF's joint names, in Pinocchio's order."""
+
+COORDINATE_NAMES = ("theta1", "theta2", "theta3", "x")
+"""The paper's generalized coordinates, in order."""
+
+
+def to_joint_coordinates(
+    q: ArrayLike, qd: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Map paper coordinates (q [rad, rad, rad, m], qd) to Pinocchio's (q_pin, v_pin).
+
+    Works on shape (4,) or (N, 4).
+    """
+    return np.asarray(q, dtype=float) @ T.T, np.asarray(qd, dtype=float) @ T.T
+
+
+def from_joint_coordinates(
+    q_pin: ArrayLike, v_pin: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Inverse of :func:`to_joint_coordinates`; shape (4,) or (N, 4)."""
+    return np.asarray(q_pin, dtype=float) @ T_INV.T, np.asarray(v_pin, dtype=float) @ T_INV.T
+
+
+def segment_points(
+    segments: tuple[Segment, Segment, Segment], q: ArrayLike
+) -> dict[str, NDArray[np.float64]]:
+    """Positions [m] of the chain's points in the sagittal plane (X anterior, Y up).
+
+    Parameters
+    ----------
+    segments
+        (shank, thigh, trunk).
+    q
+        Paper coordinates, shape (4,) or (N, 4).
+
+    Returns
+    -------
+    dict
+        ``"ankle"`` O, ``"knee"`` A (top of the shank), ``"knee_thigh"`` B (bottom of the
+        thigh), ``"hip"`` C and ``"shoulder"`` D, and the segment COMs ``"shank_com"``,
+        ``"thigh_com"``, ``"trunk_com"``; each of shape (..., 2).
+    """
+    q = np.asarray(q, dtype=float)
+    shank, thigh, trunk = segments
+    t1, t2, t3, x = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    u1 = np.stack([np.sin(t1), np.cos(t1)], axis=-1)
+    u2 = np.stack([-np.sin(t2), np.cos(t2)], axis=-1)
+    u3 = np.stack([np.sin(t3), np.cos(t3)], axis=-1)
+    ankle = np.zeros_like(u1)
+    knee = shank.length * u1
+    knee_thigh = knee + x[..., None] * u1
+    hip = knee_thigh + thigh.length * u2
+    return {
+        "ankle": ankle,
+        "knee": knee,
+        "knee_thigh": knee_thigh,
+        "hip": hip,
+        "shoulder": hip + trunk.length * u3,
+        "shank_com": shank.com * u1,
+        "thigh_com": knee_thigh + thigh.com * u2,
+        "trunk_com": hip + trunk.com * u3,
+    }
+
+
+def com_position(segments: tuple[Segment, Segment, Segment], q: ArrayLike) -> NDArray[np.float64]:
+    """Whole-body centre of mass [m] in the sagittal plane, shape (..., 2)."""
+    points = segment_points(segments, q)
+    masses = [s.mass for s in segments]
+    weighted = sum(m * points[f"{s.name}_com"] for m, s in zip(masses, segments, strict=True))
+    return np.asarray(weighted) / sum(masses)

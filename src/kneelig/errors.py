@@ -1,0 +1,44 @@
+"""Exceptions raised by kneelig.
+
+Every error kneelig raises on purpose derives from :class:`KneeligError`. Bad input raises
+:class:`ParameterError`, which is also a :class:`ValueError`, and names the parameter and
+the range it must lie in. A failed integration raises :class:`IntegrationError`.
+"""
+
+from __future__ import annotations
+
+
+class KneeligError(Exception):
+    """Base class of kneelig's own exceptions."""
+
+
+class ParameterError(KneeligError, ValueError):
+    """An argument or parameter is outside its allowed range.
+
+    Parameters
+    ----------
+    name
+        The parameter's name as the user wrote it (for example ``"ligament.rest_length"``).
+    message
+        What is wrong and what is allowed.
+    """
+
+    def __init__(self, name: str, message: str) -> None:
+        self.name = name
+        super().__init__(f"{name}: {message}")
+
+
+class IntegrationError(KneeligError, RuntimeError):
+    """The numerical integration of the equations of motion failed.
+
+    Parameters
+    ----------
+    message
+        Why it failed, including the solver's own message.
+    t_failed
+        The time [s] reached before the failure.
+    """
+
+    def __init__(self, message: str, t_failed: float) -> None:
+        self.t_failed = t_failed
+        super().__init__(f"integration failed at t = {t_failed:.6g} s: {message}")

@@ -1,0 +1,171 @@
+r"""The equivalent knee ligament: Blankevoort's nonlinear spring with a linear damper.
+
+The ligament acts along the prismatic knee coordinate ``x`` [m], the distraction of the thigh
+from the shank along the shank's axis. Its strain is :math:`e = x / L_0`. The elastic force
+(tension positive) is Blankevoort and Huiskes' piecewise law, as used by Stanev et al. and in
+OpenSim's ``Blankevoort1991Ligament``:
+
+.. math::
+
+    F_e(e) = \begin{cases}
+        0 & e < 0 \
+        \dfrac{k_L e^2}{4 e_l} & 0 \le e \le 2 e_l \
+        k_L (e - e_l) & e > 2 e_l
+    \end{cases}
+
+and the damping force is :math:`c_L \dot x`, so :math:`F = F_e + c_L \dot x`. The damper acts
+in tension and in compression, as in the paper's dissipation function, equation (4),
+:math:`D = \tfrac12 c_L \dot x^2`. (OpenSim's ligament instead switches its damper off in
+slack; kneelig follows the paper.)
+
+The potential is the paper's equation (3) with the constant that the paper drops in its third
+branch restored, so that it is continuous at :math:`e = 2 e_l` and :math:`dV/dx = F_e`:
+
+.. math::
+
+    V_L(x) = \begin{cases}
+        0 & e < 0 \
+        \dfrac{k_L x^3}{12 e_l L_0^2} & 0 \le e \le 2 e_l \
+        k_L x \dfrac{x - 2 e_l L_0}{2 L_0} + \tfrac23 k_L e_l^2 L_0 & e > 2 e_l
+    \end{cases}
+
+:func:`paper_energy` gives the paper's printed (3), without the constant, for comparison.
+
+Constants (Stanev, Moustakas, Gliatis, Koutsojannis, "ACL reconstruction decision support:
+personalized simulation of the Lachman test and custom activities", Methods Inf. Med. 55(1),
+2016, and the OpenSim knee models that use the same set): ten bundles per knee, whose
+stiffnesses add to 24 100 N, so :math:`k_L` = 48 200 N over both knees; nonlinear strain level
+:math:`e_l` = 0.03; rest length :math:`L_0` = the geometric mean of the bundles' zero-load
+lengths (:data:`BUNDLE_REST_LENGTHS`) = 43.076 mm (quoted as 43.07 mm). The damping
+:math:`c_L` = 4000 N s/m is the paper's Table I.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _checks
+from .forces import ForceElement
+
+BUNDLE_REST_LENGTHS: dict[str, float] = {
+    "aACL": 31.67e-3,
+    "pACL": 24.06e-3,
+    "aPCL": 33.51e-3,
+    "pPCL": 24.71e-3,
+    "aMCL": 70.78e-3,
+    "iMCL": 73.10e-3,
+    "pMCL": 86.27e-3,
+    "dMCL": 39.46e-3,
+    "eMCL": 36.12e-3,
+    "aLCL": 54.80e-3,
+}
+"""Zero-load lengths [m] of the ten knee-ligament bundles (Stanev et al. 2016)."""
+
+STANEV_REST_LENGTH: float = math.exp(
+    sum(math.log(length) for length in BUNDLE_REST_LENGTHS.values()) / len(BUNDLE_REST_LENGTHS)
+)
+"""Geometric mean of :data:`BUNDLE_REST_LENGTHS`, 43.076e-3 m: the equivalent ligament's L0."""
+
+STANEV_STIFFNESS_PER_KNEE: float = 24_100.0
+"""Sum of the ten bundles' stiffnesses in one knee [N] (Stanev et al. 2016)."""
+
+STANEV_STRAIN_LEVEL: float = 0.03
+"""Blankevoort's nonlinear (toe-region) strain level e_l [1] (Stanev et al. 2016)."""
+
+
+@dataclass(frozen=True)
+class Ligament(ForceElement):
+    """Parameters and constitutive law of the equivalent knee ligament (both knees).
+
+    Attributes
+    ----------
+    stiffness
+        :math:`k_L` [N], force per unit strain in the linear region; > 0.
+    damping
+        :math:`c_L` [N s/m]; >= 0.
+    strain_level
+        :math:`e_l` [1], half the strain at which the toe region ends; > 0.
+    rest_length
+        :math:`L_0` [m], the zero-load length; > 0.
+    """
+
+    stiffness: float = 2 * STANEV_STIFFNESS_PER_KNEE
+    damping: float = 4000.0
+    strain_level: float = STANEV_STRAIN_LEVEL
+    rest_length: float = STANEV_REST_LENGTH
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "stiffness", _checks.positive("ligament.stiffness", self.stiffness)
+        )
+        object.__setattr__(self, "damping", _checks.non_negative("ligament.damping", self.damping))
+        object.__setattr__(
+            self, "strain_level", _checks.positive("ligament.strain_level", self.strain_level)
+        )
+        object.__setattr__(
+            self, "rest_length", _checks.positive("ligament.rest_length", self.rest_length)
+        )
+
+    def strain(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Strain :math:`e = x / L_0` [1] for the distraction ``x`` [m]."""
+        return np.asarray(x, dtype=float) / self.rest_length
+
+    def elastic_force(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Blankevoort elastic force :math:`F_e` [N], tension positive, zero in compression."""
+        e = self.strain(x)
+        e_l = self.strain_level
+        toe = self.stiffness * e**2 / (4.0 * e_l)
+        linear = self.stiffness * (e - e_l)
+        return np.where(e < 0.0, 0.0, np.where(e <= 2.0 * e_l, toe, linear))
+
+    def force(self, x: ArrayLike, xd: ArrayLike) -> NDArray[np.float64]:
+        r"""Total ligament force :math:`F_e(x/L_0) + c_L \dot x` [N], tension positive.
+
+        Parameters
+        ----------
+        x
+            Distraction [m].
+        xd
+            Distraction rate [m/s].
+        """
+        return self.elastic_force(x) + self.damping * np.asarray(xd, dtype=float)
+
+    def energy(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Elastic energy :math:`V_L(x)` [J], continuous, with :math:`dV_L/dx = F_e`."""
+        x = np.asarray(x, dtype=float)
+        k, e_l, length = self.stiffness, self.strain_level, self.rest_length
+        e = x / length
+        toe = k * x**3 / (12.0 * e_l * length**2)
+        linear = k * x * (x - 2.0 * e_l * length) / (2.0 * length) + 2.0 / 3.0 * k * e_l**2 * length
+        return np.where(e < 0.0, 0.0, np.where(e <= 2.0 * e_l, toe, linear))
+
+    def paper_energy(self, x: ArrayLike) -> NDArray[np.float64]:
+        r"""The paper's equation (3) as printed [J]: :meth:`energy` less its restored constant.
+
+        It jumps by :math:`-\tfrac23 k_L e_l^2 L_0` at :math:`e = 2 e_l`; use it only to compare
+        with the paper.
+        """
+        x = np.asarray(x, dtype=float)
+        drop = 2.0 / 3.0 * self.stiffness * self.strain_level**2 * self.rest_length
+        beyond = x / self.rest_length > 2.0 * self.strain_level
+        return self.energy(x) - np.where(beyond, drop, 0.0)
+
+    def generalized_force(
+        self, t: float, q: NDArray[np.float64], qd: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Q = (0, 0, 0, -F) [N m, N m, N m, N]: tension pulls the thigh back onto the shank."""
+        force = np.zeros(4)
+        force[3] = -self.force(q[3], qd[3])
+        return force
+
+    def potential_energy(self, q: ArrayLike) -> NDArray[np.float64]:
+        """:meth:`energy` of the distraction x = q[..., 3] [J]."""
+        return self.energy(np.asarray(q)[..., 3])
+
+    def dissipated_power(self, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+        """c_L ẋ² [W]."""
+        return self.damping * np.asarray(qd)[..., 3] ** 2

@@ -1,0 +1,92 @@
+"""All the parameters of a landing: subject segments, muscles, ligament, torques and gravity."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from . import _checks
+from .anthropometry import Segment, winter_segments
+from .forces import ForceElement
+from .ligament import Ligament
+from .muscles import Muscles
+from .torques import Torques
+
+PAPER_MASS = 70.0
+"""The paper's subject body mass m [kg] (Table I)."""
+
+PAPER_HEIGHT = 1.67
+"""The paper's subject body height h [m] (Table I)."""
+
+STANDARD_GRAVITY = 9.81
+"""The paper's gravitational acceleration g [m/s²]."""
+
+
+@dataclass(frozen=True, eq=False)
+class Parameters:
+    """Parameters of the legs-ligament-thighs-trunk model.
+
+    Attributes
+    ----------
+    segments
+        (shank, thigh, trunk) inertial parameters, both legs lumped.
+    muscles
+        Kelvin-Voigt muscle stiffness and damping on θ1, θ2, θ3.
+    ligament
+        The equivalent knee ligament.
+    torques
+        Active torques τ0 e^{bt} on θ1, θ2, θ3.
+    gravity
+        g [m/s²], > 0, acting along -Y.
+    """
+
+    segments: tuple[Segment, Segment, Segment]
+    muscles: Muscles = field(default_factory=Muscles)
+    ligament: Ligament = field(default_factory=Ligament)
+    torques: Torques = field(default_factory=Torques)
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self) -> None:
+        names = tuple(getattr(s, "name", None) for s in self.segments)
+        if names != ("shank", "thigh", "trunk"):
+            raise _checks.ParameterError(
+                "segments", f"must be three Segments named (shank, thigh, trunk), got {names}"
+            )
+        object.__setattr__(self, "gravity", _checks.positive("gravity", self.gravity))
+
+    @classmethod
+    def from_subject(
+        cls,
+        mass: float,
+        height: float,
+        *,
+        muscles: Muscles | None = None,
+        ligament: Ligament | None = None,
+        torques: Torques | None = None,
+        gravity: float = STANDARD_GRAVITY,
+    ) -> Parameters:
+        """Parameters for a subject of body ``mass`` [kg] and ``height`` [m].
+
+        Segments come from Winter's table (:func:`~kneelig.anthropometry.winter_segments`);
+        muscles, ligament and torques default to the paper's Table I.
+        """
+        return cls(
+            segments=winter_segments(mass, height),
+            muscles=muscles if muscles is not None else Muscles(),
+            ligament=ligament if ligament is not None else Ligament(),
+            torques=torques if torques is not None else Torques(),
+            gravity=gravity,
+        )
+
+    @classmethod
+    def paper(cls) -> Parameters:
+        """The paper's Table I: m = 70 kg, h = 1.67 m, muscles, ligament and torques."""
+        return cls.from_subject(PAPER_MASS, PAPER_HEIGHT)
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the modelled chain (shanks, thighs, HAT; no feet) [kg]."""
+        return sum(s.mass for s in self.segments)
+
+    def force_elements(self) -> tuple[ForceElement, ...]:
+        """The force elements the model sums: muscles, ligament, torques."""
+        return (self.muscles, self.ligament, self.torques)

@@ -1,0 +1,131 @@
+"""Matplotlib figures of a simulated landing.
+
+Each function takes a :class:`~kneelig.result.SimulationResult`, draws on a new figure and
+returns it; :func:`save` writes PNGs. The functions use matplotlib's object API only, so they
+work under the headless Agg backend (scripts select it before importing pyplot).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .result import SimulationResult
+from .urdf import COLOURS
+
+SEGMENT_LINKS = (
+    ("shank", "ankle", "knee"),
+    ("thigh", "knee_thigh", "hip"),
+    ("trunk", "hip", "shoulder"),
+)
+
+
+def coordinates(result: SimulationResult) -> Figure:
+    """The paper's Fig. 2: θ1, θ2, θ3 [deg] and x [mm] against time [s]."""
+    fig = Figure(figsize=(9, 6), layout="constrained")
+    axes = fig.subplots(2, 2, sharex=True)
+    labels = (r"$\theta_1$ shank [deg]", r"$\theta_2$ thigh [deg]", r"$\theta_3$ trunk [deg]")
+    for i, (ax, label) in enumerate(zip(axes.flat[:3], labels, strict=True)):
+        ax.plot(result.t, np.rad2deg(result.q[:, i]), color="C0")
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_ylabel(label)
+    ax = axes.flat[3]
+    ax.plot(result.t, 1e3 * result.q[:, 3], color="C3")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_ylabel("$x$ ligament distraction [mm]")
+    for ax in axes[1]:
+        ax.set_xlabel("time [s]")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    fig.suptitle("Generalized coordinates after landing (paper Fig. 2)")
+    return fig
+
+
+def stick_figures(result: SimulationResult, times: Sequence[float] = (0.0, 0.5, 1.0)) -> Figure:
+    """The paper's Fig. 3: the chain in the sagittal plane at the sample nearest each time [s]."""
+    points = result.points()
+    fig = Figure(figsize=(3.2 * len(times), 5.8), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(times), sharey=True))
+    all_xy = np.concatenate([points[name] for name in ("knee", "hip", "shoulder")])
+    span = np.array([all_xy.min(axis=0) - 0.1, all_xy.max(axis=0) + 0.1])
+    for ax, time in zip(axes, times, strict=True):
+        i = int(np.argmin(np.abs(result.t - time)))
+        for segment, lower, upper in SEGMENT_LINKS:
+            xy = np.array([points[lower][i], points[upper][i]])
+            ax.plot(xy[:, 0], xy[:, 1], "-o", lw=5, ms=6, color=COLOURS[segment], label=segment)
+        gap = np.array([points["knee"][i], points["knee_thigh"][i]])
+        ax.plot(gap[:, 0], gap[:, 1], "-", lw=2, color="k", label="ligament x")
+        com = result.com_position[i]
+        ax.plot(*com, marker="X", ms=10, color="k", ls="none", label="COM")
+        ax.axhline(0.0, color="0.4", lw=1)
+        ax.set_xlim(min(span[0, 0], -0.6), max(span[1, 0], 0.6))
+        ax.set_ylim(min(span[0, 1], -0.1), max(span[1, 1], 1.3))
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {result.t[i]:.3f} s")
+        ax.set_xlabel("X anterior [m]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("Y up [m]")
+    axes[0].legend(loc="lower left", fontsize=7)
+    fig.suptitle("Posture recovery in the sagittal plane (paper Fig. 3)")
+    return fig
+
+
+def ligament(result: SimulationResult) -> Figure:
+    """Ligament strain [%] and force [kN] against time [s], with the toe-region limit 2 e_l."""
+    lig = result.model.parameters.ligament
+    fig = Figure(figsize=(8, 5), layout="constrained")
+    ax_strain, ax_force = fig.subplots(2, 1, sharex=True)
+    ax_strain.plot(result.t, 100 * result.ligament_strain, color="C3")
+    ax_strain.axhline(
+        200 * lig.strain_level, ls="--", color="0.4", label="end of toe region, 2 $e_l$"
+    )
+    ax_strain.axhline(0.0, color="0.6", lw=0.8)
+    ax_strain.set_ylabel("strain $x/L_0$ [%]")
+    ax_strain.legend(loc="upper right")
+    ax_force.plot(result.t, 1e-3 * result.ligament_force, color="C0", label="total")
+    elastic = lig.elastic_force(result.q[:, 3])
+    ax_force.plot(result.t, 1e-3 * elastic, color="C2", ls="--", label="elastic")
+    ax_force.set_ylabel("ligament force [kN] (tension +)")
+    ax_force.set_xlabel("time [s]")
+    ax_force.legend(loc="upper right")
+    for ax in (ax_strain, ax_force):
+        ax.grid(alpha=0.3)
+    fig.suptitle("Equivalent knee ligament")
+    return fig
+
+
+def energies(result: SimulationResult) -> Figure:
+    """The energy account [J] against time [s], and its balance."""
+    e = result.energies
+    fig = Figure(figsize=(8, 6), layout="constrained")
+    ax, ax_total = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
+    baseline = e.gravitational[0]
+    for values, label in (
+        (e.kinetic, "kinetic"),
+        (e.gravitational - baseline, "gravitational (from t = 0)"),
+        (e.muscle_elastic, "muscle elastic"),
+        (e.ligament_elastic, "ligament elastic"),
+        (e.torque_work, "work of active torques"),
+        (e.dissipated, "dissipated by dampers"),
+    ):
+        ax.plot(result.t, values, label=label)
+    ax.set_ylabel("energy [J]")
+    ax.legend(fontsize=8)
+    ax_total.plot(result.t, e.total - e.total[0], color="k")
+    ax_total.set_ylabel("balance drift [J]")
+    ax_total.set_xlabel("time [s]")
+    for a in (ax, ax_total):
+        a.grid(alpha=0.3)
+    fig.suptitle("Energy bookkeeping: T + V - W_torques + W_dissipated = const")
+    return fig
+
+
+def save(fig: Figure, path: str | Path, dpi: int = 120) -> Path:
+    """Write ``fig`` as a PNG to ``path`` (parent folders are created) and return the path."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(target, dpi=dpi)
+    return target

@@ -1,0 +1,198 @@
+r"""Integrate the equations of motion with SciPy's ``solve_ivp`` or the paper's classic RK4.
+
+The integrated state is :math:`y = [q, \dot q, W_{in}, W_{diss}]` (10 entries): the paper's
+coordinates and velocities, plus two quadratures for an exact energy account,
+:math:`W_{in} = \int \sum P_{in}\,dt` (work of the active torques [J]) and
+:math:`W_{diss} = \int \sum P_{diss}\,dt` (work dissipated by the dampers [J]). Along any exact
+solution :math:`T + V - W_{in} + W_{diss}` is constant (:mod:`kneelig.forces`).
+
+Default method: ``"LSODA"`` at ``rtol = 1e-8``, ``atol = 1e-9``. The paper's landing is mildly
+stiff (the ligament's toe-to-linear spring and its 4000 N s/m damper act on ~60 kg in a few
+milliseconds, then the slow muscle-driven recovery follows); LSODA switches between a
+non-stiff Adams and a stiff BDF formula as the solution asks, and needs about half the
+right-hand-side evaluations of DOP853 for the same accuracy on the paper's landing (see
+``benchmarks/bench_dynamics.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import solve_ivp
+
+from . import _checks
+from .errors import IntegrationError, ParameterError
+from .model import LandingModel, check_state
+from .result import SimulationResult
+
+Array = NDArray[np.float64]
+
+SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+"""``solve_ivp`` methods kneelig accepts."""
+
+METHODS = (*SOLVE_IVP_METHODS, "RK4")
+"""All methods: the solve_ivp ones and the paper's fixed-step classic Runge-Kutta."""
+
+DEFAULT_METHOD = "LSODA"
+DEFAULT_RTOL = 1e-8
+DEFAULT_ATOL = 1e-9
+DEFAULT_OUTPUT_STEP = 1e-3
+"""Spacing [s] of the default output times."""
+DEFAULT_RK4_STEP = 1e-5
+"""The classic RK4's default fixed step [s]."""
+
+
+def state_derivative(model: LandingModel) -> Callable[[float, Array], Array]:
+    """The right-hand side f(t, y) of the augmented state y = [q, qd, W_in, W_diss]."""
+    elements = model.force_elements
+
+    def rhs(t: float, y: Array) -> Array:
+        q, qd = y[:4], y[4:8]
+        dy = np.empty(10)
+        dy[:4] = qd
+        dy[4:8] = model._accelerations(t, q, qd)
+        dy[8] = sum(float(e.input_power(t, q, qd)) for e in elements)
+        dy[9] = sum(float(e.dissipated_power(q, qd)) for e in elements)
+        return dy
+
+    return rhs
+
+
+def _output_times(t_end: float, t_eval: ArrayLike | None) -> Array:
+    if t_eval is None:
+        count = max(2, math.ceil(t_end / DEFAULT_OUTPUT_STEP - 1e-9) + 1)
+        return np.linspace(0.0, t_end, count)
+    times = np.asarray(t_eval, dtype=float)
+    if times.ndim != 1 or times.size < 2:
+        raise ParameterError(
+            "t_eval", f"must be a 1-D array of >= 2 times, got shape {times.shape}"
+        )
+    if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
+        raise ParameterError("t_eval", "must be finite and strictly increasing")
+    if times[0] < 0.0 or times[-1] > t_end * (1 + 1e-12):
+        raise ParameterError("t_eval", f"must lie in [0, t_end = {t_end}] s")
+    return times
+
+
+def _classic_rk4(
+    rhs: Callable[[float, Array], Array], y0: Array, times: Array, step: float
+) -> tuple[Array, int]:
+    """Fixed-step 4th-order Runge-Kutta; between outputs, equal steps no longer than ``step``."""
+    ys = np.empty((times.size, y0.size))
+    y = y0.copy()
+    t = 0.0
+    evaluations = 0
+    targets = times if times[0] > 0.0 else times[1:]
+    if times[0] == 0.0:
+        ys[0] = y
+    row = 1 if times[0] == 0.0 else 0
+    for target in targets:
+        substeps = max(1, math.ceil((target - t) / step - 1e-9))
+        h = (target - t) / substeps
+        for _ in range(substeps):
+            k1 = rhs(t, y)
+            k2 = rhs(t + h / 2, y + h / 2 * k1)
+            k3 = rhs(t + h / 2, y + h / 2 * k2)
+            k4 = rhs(t + h, y + h * k3)
+            y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            t += h
+            evaluations += 4
+            if not np.all(np.isfinite(y)):
+                raise IntegrationError("the state became non-finite (try a smaller step)", t)
+        t = float(target)
+        ys[row] = y
+        row += 1
+    return ys, evaluations
+
+
+def simulate(
+    model: LandingModel,
+    q0: ArrayLike,
+    qd0: ArrayLike,
+    t_end: float = 1.0,
+    *,
+    method: str = DEFAULT_METHOD,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    t_eval: ArrayLike | None = None,
+    step: float = DEFAULT_RK4_STEP,
+) -> SimulationResult:
+    """Simulate a landing from (q0, qd0) at t = 0 until ``t_end``.
+
+    Parameters
+    ----------
+    model
+        The landing model.
+    q0, qd0
+        Initial coordinates [rad, rad, rad, m] and velocities [rad/s, rad/s, rad/s, m/s],
+        shape (4,) each, in the paper's coordinates (:mod:`kneelig.coordinates`).
+    t_end
+        Final time [s], > 0.
+    method
+        One of :data:`METHODS`: a ``solve_ivp`` method, or ``"RK4"`` for the paper's
+        fixed-step classic Runge-Kutta.
+    rtol, atol
+        Relative and absolute tolerances of the ``solve_ivp`` methods, > 0.
+    t_eval
+        Output times [s] in [0, t_end], increasing; default every 1 ms from 0 to t_end.
+    step
+        The RK4's largest step [s], > 0 (ignored by the other methods).
+
+    Returns
+    -------
+    SimulationResult
+        Trajectory and derived quantities.
+
+    Raises
+    ------
+    ParameterError
+        For bad input (a ``ValueError``), naming the argument.
+    IntegrationError
+        When the solver fails or the state becomes non-finite.
+    """
+    if not isinstance(model, LandingModel):
+        raise ParameterError("model", f"must be a LandingModel, got {type(model).__name__}")
+    q0, qd0 = check_state("q0", q0), check_state("qd0", qd0)
+    t_end = _checks.positive("t_end", t_end)
+    if method not in METHODS:
+        raise ParameterError("method", f"must be one of {', '.join(METHODS)}; got {method!r}")
+    rtol = _checks.positive("rtol", rtol)
+    atol = _checks.positive("atol", atol)
+    step = _checks.positive("step", step)
+    times = _output_times(t_end, t_eval)
+
+    rhs = state_derivative(model)
+    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    if method == "RK4":
+        ys, evaluations = _classic_rk4(rhs, y0, times, step)
+        status, message = 0, f"classic RK4 with fixed steps <= {step:g} s finished"
+    else:
+        solution = solve_ivp(
+            rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol
+        )
+        if solution.status < 0:
+            t_failed = float(solution.t[-1]) if solution.t.size else 0.0
+            raise IntegrationError(f"{method}: {solution.message}", t_failed)
+        ys, evaluations = solution.y.T, int(solution.nfev)
+        status, message = int(solution.status), str(solution.message)
+    if not np.all(np.isfinite(ys)):
+        bad = int(np.argmax(~np.all(np.isfinite(ys), axis=1)))
+        raise IntegrationError(
+            f"{method}: the state became non-finite although the solver reported {message!r}",
+            float(times[bad]),
+        )
+    return SimulationResult(
+        model=model,
+        t=times,
+        q=ys[:, :4],
+        qd=ys[:, 4:8],
+        torque_work=ys[:, 8],
+        dissipated_work=ys[:, 9],
+        method=method,
+        status=status,
+        message=message,
+        nfev=evaluations,
+    )

@@ -1,0 +1,196 @@
+"""Write the planar chain as a URDF, for Pinocchio, the viewer and other tools.
+
+Links and joints (see :mod:`kneelig.coordinates` for the axes and signs)::
+
+    ground --ankle (revolute, +y)--> shank
+           --knee_ligament (prismatic, +z of the shank)--> ligament
+           --knee (revolute, -y)--> thigh
+           --hip (revolute, +y)--> trunk
+
+Every link frame has its origin at the segment's lower joint and its z axis along the segment
+towards the upper joint; world x is anterior, z up, y to the subject's left.
+
+Inertia tensors. Winter's table gives only the sagittal moment I (about y). The URDF's tensors
+about the COM are diag(I, I, I/10): the frontal moment equal to the sagittal one, a tenth of it
+about the long axis. Out-of-plane moments do not enter the planar dynamics; these are chosen so
+that every tensor is physically valid (positive, triangle inequality).
+
+The link between the prismatic joint and the knee. MuJoCo (and some other loaders) refuse a
+moving link without mass. The ``ligament`` link therefore carries a small body: a point mass
+:data:`LIGAMENT_LINK_MASS` at its origin B (the knee axis) with an isotropic inertia
+:data:`LIGAMENT_LINK_INERTIA` about it. Both are taken *exactly* out of the neighbours, so the
+chain's kinetic and potential energies are unchanged for every motion:
+
+- a point mass at B on the ``ligament`` link moves exactly as a point mass at B on the thigh
+  (B is on the knee axis, the thigh frame's origin), so it is removed from the thigh: the
+  thigh keeps mass m2 - mp, its COM moves to r2 m2 / (m2 - mp), and its tensor about its new
+  COM keeps the thigh's inertia about B unchanged (parallel-axis theorem);
+- the ``ligament`` link never rotates relative to the shank, so its rotational inertia J is
+  subtracted from the shank's tensor about the shank's COM.
+
+The only change is rounding in the last digits (checked by the tests against the Lagrangian of
+the three Winter segments).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .anthropometry import Segment
+from .parameters import Parameters
+
+LIGAMENT_LINK_MASS = 1.0e-3
+"""Mass [kg] carried by the link between the prismatic and the knee joint (exactly moved)."""
+
+LIGAMENT_LINK_INERTIA = 1.0e-7
+"""Isotropic inertia [kg m²] of that link about its origin (exactly moved)."""
+
+LONG_AXIS_FRACTION = 0.1
+"""Moment about a segment's long axis, as a fraction of its sagittal moment."""
+
+COLOURS = {
+    "shank": (0.15, 0.35, 0.85),
+    "thigh": (0.95, 0.55, 0.05),
+    "trunk": (0.55, 0.25, 0.75),
+    "ligament": (0.5, 0.5, 0.5),
+}
+"""RGB colour of each link's visual geometry (the viewer keeps green and red for strain)."""
+
+RADII = {"shank": 0.045, "thigh": 0.065, "trunk": 0.12}
+"""Radius [m] of each segment's visual cylinder."""
+
+
+def _fmt(value: float) -> str:
+    return repr(float(value))
+
+
+def _segment_tensor(segment: Segment) -> NDArray[np.float64]:
+    i = segment.inertia
+    return np.diag([i, i, LONG_AXIS_FRACTION * i])
+
+
+def _point_tensor(mass: float, offset: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Inertia of a point ``mass`` at ``offset`` about the origin (parallel-axis term)."""
+    return mass * (float(offset @ offset) * np.eye(3) - np.outer(offset, offset))
+
+
+def link_inertials(
+    parameters: Parameters,
+) -> dict[str, tuple[float, NDArray[np.float64], NDArray[np.float64]]]:
+    """Mass [kg], COM [m] and tensor about the COM [kg m²] of each URDF link, in its frame.
+
+    The ligament link's mass and inertia are taken out of the thigh and the shank, as the module
+    docstring explains.
+    """
+    shank, thigh, trunk = parameters.segments
+    mp, jp = LIGAMENT_LINK_MASS, LIGAMENT_LINK_INERTIA
+    shank_tensor = _segment_tensor(shank) - jp * np.eye(3)
+    thigh_com = np.array([0.0, 0.0, thigh.com])
+    thigh_about_b = _segment_tensor(thigh) + _point_tensor(thigh.mass, thigh_com)
+    thigh_mass = thigh.mass - mp
+    new_com = thigh_com * thigh.mass / thigh_mass
+    thigh_tensor = thigh_about_b - _point_tensor(thigh_mass, new_com)
+    return {
+        "shank": (shank.mass, np.array([0.0, 0.0, shank.com]), shank_tensor),
+        "ligament": (mp, np.zeros(3), jp * np.eye(3)),
+        "thigh": (thigh_mass, new_com, thigh_tensor),
+        "trunk": (trunk.mass, np.array([0.0, 0.0, trunk.com]), _segment_tensor(trunk)),
+    }
+
+
+def _inertial(mass: float, com: NDArray[np.float64], tensor: NDArray[np.float64]) -> str:
+    xyz = " ".join(_fmt(c) for c in com)
+    names = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+    index = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+    entries = " ".join(f'{n}="{_fmt(tensor[ij])}"' for n, ij in zip(names, index, strict=True))
+    return (
+        "    <inertial>\n"
+        f'      <origin xyz="{xyz}" rpy="0 0 0"/>\n'
+        f'      <mass value="{_fmt(mass)}"/>\n'
+        f"      <inertia {entries}/>\n"
+        "    </inertial>\n"
+    )
+
+
+def _visual(name: str, geometry: str, z: float) -> str:
+    r, g, b = COLOURS[name]
+    return (
+        "    <visual>\n"
+        f'      <origin xyz="0 0 {_fmt(z)}" rpy="0 0 0"/>\n'
+        f"      <geometry>{geometry}</geometry>\n"
+        f'      <material name="{name}"><color rgba="{r} {g} {b} 1"/></material>\n'
+        "    </visual>\n"
+    )
+
+
+def _joint(name: str, kind: str, parent: str, child: str, z: float, axis: str) -> str:
+    limit = (
+        '<limit lower="-0.5" upper="0.5" effort="1e6" velocity="100"/>'
+        if kind == "prismatic"
+        else '<limit lower="-3.14159" upper="3.14159" effort="1e6" velocity="100"/>'
+    )
+    return (
+        f'  <joint name="{name}" type="{kind}">\n'
+        f'    <parent link="{parent}"/>\n'
+        f'    <child link="{child}"/>\n'
+        f'    <origin xyz="0 0 {_fmt(z)}" rpy="0 0 0"/>\n'
+        f'    <axis xyz="{axis}"/>\n'
+        f"    {limit}\n"
+        "  </joint>\n"
+    )
+
+
+def urdf_string(parameters: Parameters) -> str:
+    """The URDF of the planar chain for ``parameters``, as text (deterministic)."""
+    shank, thigh, trunk = parameters.segments
+    inertials = link_inertials(parameters)
+    parts = [
+        '<?xml version="1.0"?>\n',
+        "<!-- Generated by kneelig.urdf.urdf_string: do not edit. Sagittal legs-ligament-"
+        "thighs-trunk chain (both legs lumped); x anterior, z up, y to the subject's left. -->\n",
+        '<robot name="kneelig">\n',
+        '  <link name="ground"/>\n',
+    ]
+    for segment in (shank, thigh, trunk):
+        radius = RADII[segment.name]
+        cylinder = f'<cylinder radius="{_fmt(radius)}" length="{_fmt(segment.length)}"/>'
+        parts.append(
+            f'  <link name="{segment.name}">\n'
+            + _inertial(*inertials[segment.name])
+            + _visual(segment.name, cylinder, segment.length / 2.0)
+            + "  </link>\n"
+        )
+        if segment.name == "shank":
+            sphere = f'<sphere radius="{_fmt(RADII["thigh"] * 0.8)}"/>'
+            parts.append(
+                '  <link name="ligament">\n'
+                + _inertial(*inertials["ligament"])
+                + _visual("ligament", sphere, 0.0)
+                + "  </link>\n"
+            )
+    parts += [
+        _joint("ankle", "revolute", "ground", "shank", 0.0, "0 1 0"),
+        _joint("knee_ligament", "prismatic", "shank", "ligament", shank.length, "0 0 1"),
+        _joint("knee", "revolute", "ligament", "thigh", 0.0, "0 -1 0"),
+        _joint("hip", "revolute", "thigh", "trunk", thigh.length, "0 1 0"),
+        "</robot>\n",
+    ]
+    return "".join(parts)
+
+
+def write_urdf(parameters: Parameters, path: str | Path) -> Path:
+    """Write :func:`urdf_string` of ``parameters`` to ``path`` and return the path."""
+    target = Path(path)
+    target.write_text(urdf_string(parameters), encoding="utf-8")
+    return target
+
+
+if __name__ == "__main__":
+    # python -m kneelig.urdf [path]: regenerate the committed paper-subject URDF.
+    import sys
+
+    destination = sys.argv[1] if len(sys.argv) > 1 else "urdf/kneelig.urdf"
+    print(write_urdf(Parameters.paper(), destination))

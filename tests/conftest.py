@@ -1,0 +1,37 @@
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+import kneelig
+
+
+@pytest.fixture(scope="session")
+def paper_parameters() -> kneelig.Parameters:
+    return kneelig.Parameters.paper()
+
+
+@pytest.fixture(scope="session")
+def paper_model(paper_parameters: kneelig.Parameters) -> kneelig.LandingModel:
+    return kneelig.LandingModel(paper_parameters)
+
+
+@pytest.fixture(scope="session")
+def paper_landing(paper_model: kneelig.LandingModel) -> kneelig.SimulationResult:
+    q0, qd0 = kneelig.paper_initial_state()
+    return kneelig.simulate(paper_model, q0, qd0, t_end=1.0, rtol=1e-10, atol=1e-11)
+
+
+def random_states(count: int, seed: int) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """Seeded random (t, q, qd): angles in ±2 rad, x in ±5 cm (both ligament branches)."""
+    rng = np.random.default_rng(seed)
+    states = []
+    for _ in range(count):
+        q = np.concatenate([rng.uniform(-2.0, 2.0, 3), rng.uniform(-0.05, 0.05, 1)])
+        qd = np.concatenate([rng.uniform(-30.0, 30.0, 3), rng.uniform(-5.0, 5.0, 1)])
+        states.append((float(rng.uniform(0.0, 0.1)), q, qd))
+    return states

@@ -1,0 +1,36 @@
+"""Energy balance on real runs: the paper's landing, and a conservative variant."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+import kneelig
+
+
+def test_energy_balance_paper_landing(paper_landing) -> None:
+    e = paper_landing.energies
+    total = e.total
+    scale = np.max(np.abs(e.kinetic)) + np.max(np.abs(e.torque_work))
+    assert np.max(np.abs(total - total[0])) <= 1e-6 * scale
+    assert np.all(np.diff(e.dissipated) >= -1e-9)
+    assert e.dissipated[-1] > 0.9 * e.kinetic[0]  # most of the landing's energy is damped
+
+
+def test_energy_conserved_without_dampers_and_torques() -> None:
+    p = kneelig.Parameters.paper()
+    conservative = dataclasses.replace(
+        p,
+        muscles=kneelig.Muscles(stiffness=p.muscles.stiffness, damping=np.zeros(3)),
+        ligament=dataclasses.replace(p.ligament, damping=0.0),
+        torques=kneelig.Torques(peak=np.zeros(3)),
+    )
+    model = kneelig.LandingModel(conservative)
+    q0 = np.array([0.3, 0.4, 0.2, 0.002])
+    qd0 = np.array([1.0, -1.0, 0.5, 0.05])
+    result = kneelig.simulate(model, q0, qd0, t_end=0.5, method="DOP853", rtol=1e-12, atol=1e-12)
+    e = result.energies
+    assert np.all(e.dissipated == 0.0) and np.all(e.torque_work == 0.0)
+    mechanical = e.kinetic + e.gravitational + e.muscle_elastic + e.ligament_elastic
+    assert np.max(np.abs(mechanical - mechanical[0])) <= 1e-9 * np.max(np.abs(e.kinetic))

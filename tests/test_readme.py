@@ -1,0 +1,21 @@
+"""The README's printed summary is what `kneelig simulate` prints (robot_descriptions style)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from kneelig.cli import main
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_readme_summary_matches_cli(tmp_path, capsys) -> None:
+    block = re.search(r"<!-- summary:start -->\n```text\n(.*?)```", README.read_text(), re.S)
+    assert block, "README lost its summary block"
+    assert main(["simulate", "--output", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    expected = block.group(1).splitlines()
+    # every line but the last: the energy drift varies in its last digits across machines
+    assert printed[: len(expected) - 1] == expected[:-1]
+    assert printed[len(expected) - 1].startswith("energy balance: max drift")

@@ -1,0 +1,92 @@
+"""The integrators: methods agree, RK4 converges, output times, failures raise."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import kneelig
+from kneelig.simulation import SOLVE_IVP_METHODS
+
+
+@pytest.fixture(scope="module")
+def short_reference(paper_model):
+    q0, qd0 = kneelig.paper_initial_state()
+    return kneelig.simulate(
+        paper_model, q0, qd0, t_end=0.1, method="DOP853", rtol=1e-12, atol=1e-12
+    )
+
+
+@pytest.mark.parametrize("method", [m for m in SOLVE_IVP_METHODS if m != "RK23"])
+def test_solve_ivp_methods_agree(paper_model, short_reference, method) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    result = kneelig.simulate(paper_model, q0, qd0, t_end=0.1, method=method, rtol=1e-9, atol=1e-10)
+    assert result.success and result.status == 0 and result.nfev > 0
+    np.testing.assert_allclose(result.q, short_reference.q, rtol=0, atol=2e-5)
+
+
+def test_rk4_converges_at_fourth_order(paper_model, short_reference) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    errors = []
+    for step in (4e-5, 2e-5):
+        result = kneelig.simulate(paper_model, q0, qd0, t_end=0.1, method="RK4", step=step)
+        errors.append(np.max(np.abs(result.q[-1] - short_reference.q[-1])))
+    assert errors[1] < errors[0] / 10  # 2⁴ = 16 in the asymptotic range
+    assert result.nfev == 4 * round(0.1 / 2e-5)
+
+
+def test_default_output_times(paper_landing) -> None:
+    assert paper_landing.t.shape == (1001,)
+    assert paper_landing.q.shape == paper_landing.qd.shape == (1001, 4)
+    np.testing.assert_allclose(np.diff(paper_landing.t), 1e-3)
+
+
+def test_accelerations_on_demand(paper_landing) -> None:
+    qdd = paper_landing.accelerations()
+    assert qdd.shape == (1001, 4)
+    # the sampled velocity's derivative matches the accelerations late in the landing
+    dv = np.gradient(paper_landing.qd[:, 0], paper_landing.t)
+    np.testing.assert_allclose(dv[600:900], qdd[600:900, 0], rtol=0, atol=2e-2)
+
+
+def test_derived_quantities(paper_landing, paper_model) -> None:
+    i = 123
+    q = paper_landing.q[i]
+    assert paper_landing.knee_flexion[i] == pytest.approx(q[0] + q[1])
+    assert paper_landing.hip_flexion[i] == pytest.approx(q[1] + q[2])
+    np.testing.assert_allclose(
+        paper_landing.com_position[i], paper_model.com_position(q), atol=1e-15
+    )
+    lig = paper_model.parameters.ligament
+    assert paper_landing.ligament_strain[i] == pytest.approx(q[3] / lig.rest_length)
+    assert paper_landing.ligament_force[i] == pytest.approx(
+        float(lig.force(q[3], paper_landing.qd[i, 3]))
+    )
+
+
+def test_failed_integration_raises() -> None:
+    p = kneelig.Parameters.paper()
+    stiff = dataclasses.replace(p, ligament=dataclasses.replace(p.ligament, stiffness=1e20))
+    model = kneelig.LandingModel(stiff)
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match="integration failed at t =") as info:
+        kneelig.simulate(model, q0, qd0, t_end=0.2, method="RK4", step=1e-3)
+    assert 0.0 < info.value.t_failed < 0.2
+
+
+class BreaksDown(kneelig.LandingModel):
+    """A model whose dynamics return NaN after 50 ms: the solver cannot continue."""
+
+    def _accelerations(self, t, q, qd):
+        return np.full(4, np.nan) if t > 0.05 else super()._accelerations(t, q, qd)
+
+
+@pytest.mark.parametrize("method", ["RK45", "DOP853", "LSODA"])
+def test_solver_failure_raises(method) -> None:
+    model = BreaksDown(kneelig.Parameters.paper())
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match=method) as info:
+        kneelig.simulate(model, q0, qd0, t_end=0.2, method=method)
+    assert 0.04 < info.value.t_failed <= 0.2

@@ -10,7 +10,10 @@ González) on Pinocchio. Coordinates, units and signs: :mod:`kneelig.coordinates
 """
 
 from .anthropometry import Segment, winter_segments
+from .contact import BoneContact
 from .errors import IntegrationError, KneeligError, ParameterError
+from .impact import Impact, post_impact_velocity
+from .landing import simulate_landing
 from .ligament import Ligament
 from .model import LandingModel
 from .muscles import Muscles
@@ -25,7 +28,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "METHODS",
+    "BoneContact",
     "Energies",
+    "Impact",
     "IntegrationError",
     "KneeligError",
     "LandingModel",
@@ -38,7 +43,9 @@ __all__ = [
     "Torques",
     "__version__",
     "paper_initial_state",
+    "post_impact_velocity",
     "simulate",
+    "simulate_landing",
     "urdf_string",
     "winter_segments",
     "write_urdf",

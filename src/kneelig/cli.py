@@ -6,44 +6,102 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from . import plot
-from .errors import KneeligError
+from .errors import KneeligError, ParameterError
+from .impact import IMPACT_METHODS, KNEE_MODES
+from .landing import simulate_landing
 from .model import LandingModel
-from .paper import paper_initial_state
+from .paper import PAPER_POSTURE_DEG, paper_initial_state
 from .parameters import Parameters
 from .result import SimulationResult
 from .simulation import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, METHODS, simulate
 
 
-def run_paper_landing(
+def run_landing(
     output: Path,
     *,
+    height: float | None = None,
+    posture_deg: Sequence[float] = PAPER_POSTURE_DEG,
+    knee: str = "free",
+    initial_velocity: str = "impulse",
+    bone_contact: bool = False,
     method: str = DEFAULT_METHOD,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     t_end: float = 1.0,
 ) -> tuple[SimulationResult, list[Path]]:
-    """Simulate Table I with Table II and write the paper's figures into ``output``."""
-    model = LandingModel(Parameters.paper())
-    q0, qd0 = paper_initial_state()
-    result = simulate(model, q0, qd0, t_end=t_end, method=method, rtol=rtol, atol=atol)
+    """Simulate a landing and write its figures into ``output``.
+
+    With ``height=None`` it is the paper's: Table I with Table II's initial state. With a drop
+    height [m], the initial velocities come from :func:`kneelig.post_impact_velocity` for the
+    posture ``posture_deg`` (θ1, θ2, θ3 in degrees).
+    """
+    model = LandingModel(Parameters.paper(bone_contact=bone_contact))
+    options: dict[str, Any] = {"t_end": t_end, "method": method, "rtol": rtol, "atol": atol}
+    if height is None:
+        q0, qd0 = paper_initial_state()
+        result = simulate(model, q0, qd0, **options)
+    else:
+        if len(posture_deg) != 3:
+            raise ParameterError("posture", f"must be 3 angles in degrees, got {posture_deg}")
+        result = simulate_landing(
+            model,
+            height,
+            np.deg2rad(np.asarray(posture_deg, dtype=float)),
+            knee=knee,
+            initial_velocity=initial_velocity,
+            **options,
+        )
     figures = [
         plot.save(plot.coordinates(result), output / "fig2_coordinates.png"),
         plot.save(
             plot.stick_figures(result, (0.0, t_end / 2, t_end)), output / "fig3_stick_figures.png"
         ),
         plot.save(plot.ligament(result), output / "ligament.png"),
+        plot.save(plot.ground_reaction(result), output / "ground_reaction.png"),
         plot.save(plot.energies(result), output / "energies.png"),
     ]
     return result, figures
 
 
+def _posture(text: str) -> list[float]:
+    try:
+        return [float(part) for part in text.split(",")]
+    except ValueError:
+        message = f"expected three comma-separated degrees, got {text!r}"
+        raise argparse.ArgumentTypeError(message) from None
+
+
 def _simulate(args: argparse.Namespace) -> int:
-    result, figures = run_paper_landing(
-        Path(args.output), method=args.method, rtol=args.rtol, atol=args.atol, t_end=args.t_end
+    result, figures = run_landing(
+        Path(args.output),
+        height=args.height,
+        posture_deg=args.posture,
+        knee=args.knee,
+        initial_velocity=args.initial_velocity,
+        bone_contact=args.bone_contact,
+        method=args.method,
+        rtol=args.rtol,
+        atol=args.atol,
+        t_end=args.t_end,
     )
-    print("kneelig: the paper's landing (Table I parameters, Table II initial state)")
+    contact = "with" if args.bone_contact else "without"
+    if args.height is None:
+        print(
+            "kneelig: the paper's landing (Table I parameters, Table II initial state"
+            + (", with bone contact)" if args.bone_contact else ")")
+        )
+    else:
+        posture = ", ".join(f"{a:g}°" for a in args.posture)
+        print(
+            f"kneelig: landing from H = {args.height:g} m in posture ({posture}), knee "
+            f"{args.knee} at impact, initial velocities by the {args.initial_velocity} method, "
+            f"{contact} bone contact"
+        )
     print(result.summary())
     for path in figures:
         print(f"wrote {path}")
@@ -54,12 +112,36 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kneelig`` command."""
     parser = argparse.ArgumentParser(prog="kneelig", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
-    sim = commands.add_parser("simulate", help="simulate the paper's landing, write figures")
+    sim = commands.add_parser(
+        "simulate", help="simulate the paper's landing (or one from --height), write figures"
+    )
     sim.add_argument("--output", default="figures", help="folder for the PNGs (default: figures)")
     sim.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS)
     sim.add_argument("--rtol", type=float, default=DEFAULT_RTOL)
     sim.add_argument("--atol", type=float, default=DEFAULT_ATOL)
     sim.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
+    sim.add_argument(
+        "--height",
+        type=float,
+        default=None,
+        help="drop height H [m]: initial velocities from the impact map (default: Table II)",
+    )
+    sim.add_argument(
+        "--posture",
+        type=_posture,
+        default=list(PAPER_POSTURE_DEG),
+        help="θ1,θ2,θ3 at landing in degrees (default 30,55,33; with --height)",
+    )
+    sim.add_argument("--knee", choices=KNEE_MODES, default="free", help="knee during the impact")
+    sim.add_argument(
+        "--initial-velocity",
+        choices=IMPACT_METHODS,
+        default="impulse",
+        help="impulse: the impact map; paper: the paper's equivalent-body method",
+    )
+    sim.add_argument(
+        "--bone-contact", action="store_true", help="add the tibiofemoral contact for x < 0"
+    )
     sim.set_defaults(handler=_simulate)
     return parser
 

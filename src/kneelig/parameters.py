@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from . import _checks
 from .anthropometry import Segment, winter_segments
+from .contact import BoneContact
 from .forces import ForceElement
 from .ligament import Ligament
 from .muscles import Muscles
@@ -37,6 +38,8 @@ class Parameters:
         Active torques τ0 e^{bt} on θ1, θ2, θ3.
     gravity
         g [m/s²], > 0, acting along -Y.
+    bone_contact
+        Tibiofemoral contact for x < 0, or None (the paper: the femur may pass into the tibia).
     """
 
     segments: tuple[Segment, Segment, Segment]
@@ -44,6 +47,7 @@ class Parameters:
     ligament: Ligament = field(default_factory=Ligament)
     torques: Torques = field(default_factory=Torques)
     gravity: float = STANDARD_GRAVITY
+    bone_contact: BoneContact | None = None
 
     def __post_init__(self) -> None:
         names = tuple(getattr(s, "name", None) for s in self.segments)
@@ -52,6 +56,10 @@ class Parameters:
                 "segments", f"must be three Segments named (shank, thigh, trunk), got {names}"
             )
         object.__setattr__(self, "gravity", _checks.positive("gravity", self.gravity))
+        if self.bone_contact is not None and not isinstance(self.bone_contact, BoneContact):
+            raise _checks.ParameterError(
+                "bone_contact", f"must be a BoneContact or None, got {self.bone_contact!r}"
+            )
 
     @classmethod
     def from_subject(
@@ -63,11 +71,13 @@ class Parameters:
         ligament: Ligament | None = None,
         torques: Torques | None = None,
         gravity: float = STANDARD_GRAVITY,
+        bone_contact: bool | BoneContact = False,
     ) -> Parameters:
         """Parameters for a subject of body ``mass`` [kg] and ``height`` [m].
 
         Segments come from Winter's table (:func:`~kneelig.anthropometry.winter_segments`);
-        muscles, ligament and torques default to the paper's Table I.
+        muscles, ligament and torques default to the paper's Table I. ``bone_contact=True``
+        adds the default :class:`~kneelig.contact.BoneContact` (or pass one).
         """
         return cls(
             segments=winter_segments(mass, height),
@@ -75,12 +85,16 @@ class Parameters:
             ligament=ligament if ligament is not None else Ligament(),
             torques=torques if torques is not None else Torques(),
             gravity=gravity,
+            bone_contact=_contact(bone_contact),
         )
 
     @classmethod
-    def paper(cls) -> Parameters:
-        """The paper's Table I: m = 70 kg, h = 1.67 m, muscles, ligament and torques."""
-        return cls.from_subject(PAPER_MASS, PAPER_HEIGHT)
+    def paper(cls, *, bone_contact: bool | BoneContact = False) -> Parameters:
+        """The paper's Table I: m = 70 kg, h = 1.67 m, muscles, ligament and torques.
+
+        The paper models no bone contact; ``bone_contact=True`` adds kneelig's.
+        """
+        return cls.from_subject(PAPER_MASS, PAPER_HEIGHT, bone_contact=bone_contact)
 
     @property
     def total_mass(self) -> float:
@@ -88,5 +102,18 @@ class Parameters:
         return sum(s.mass for s in self.segments)
 
     def force_elements(self) -> tuple[ForceElement, ...]:
-        """The force elements the model sums: muscles, ligament, torques."""
-        return (self.muscles, self.ligament, self.torques)
+        """The force elements the model sums: muscles, ligament, torques (and bone contact)."""
+        elements: tuple[ForceElement, ...] = (self.muscles, self.ligament, self.torques)
+        return elements if self.bone_contact is None else (*elements, self.bone_contact)
+
+
+def _contact(value: bool | BoneContact) -> BoneContact | None:
+    if isinstance(value, BoneContact):
+        return value
+    if value is True:
+        return BoneContact()
+    if value is False:
+        return None
+    raise _checks.ParameterError(
+        "bone_contact", f"must be True, False or a BoneContact, got {value!r}"
+    )

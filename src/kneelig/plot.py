@@ -108,6 +108,7 @@ def energies(result: SimulationResult) -> Figure:
         (e.gravitational - baseline, "gravitational (from t = 0)"),
         (e.muscle_elastic, "muscle elastic"),
         (e.ligament_elastic, "ligament elastic"),
+        (e.contact_elastic, "bone-contact elastic"),
         (e.torque_work, "work of active torques"),
         (e.dissipated, "dissipated by dampers"),
     ):
@@ -120,6 +121,44 @@ def energies(result: SimulationResult) -> Figure:
     for a in (ax, ax_total):
         a.grid(alpha=0.3)
     fig.suptitle("Energy bookkeeping: T + V - W_torques + W_dissipated = const")
+    return fig
+
+
+def ground_reaction(result: SimulationResult) -> Figure:
+    """Ground reaction force on the feet in body weights [BW] against time [s].
+
+    Vertical (Y, up) and horizontal (X, anterior) components of
+    :meth:`~kneelig.result.SimulationResult.ground_reaction`, divided by m_total g.
+    """
+    p = result.model.parameters
+    body_weight = p.total_mass * p.gravity  # [N]
+    grf = result.ground_reaction() / body_weight
+    fig = Figure(figsize=(8, 4.5), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(result.t, grf[:, 1], color="C0", label="vertical (Y)")
+    ax.plot(result.t, grf[:, 0], color="C1", label="horizontal (X, anterior)")
+    ax.axhline(1.0, ls="--", color="0.5", lw=0.8, label="1 BW (standing)")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"ground reaction force [BW = {body_weight:.0f} N]")
+    ax.legend(loc="upper right")
+    ax.grid(alpha=0.3)
+    fig.suptitle("Ground reaction force on the feet")
+    return fig
+
+
+def distraction_comparison(results: dict[str, SimulationResult]) -> Figure:
+    """The knee distraction x [mm] of several landings against time [s], one curve each."""
+    fig = Figure(figsize=(8, 4.5), layout="constrained")
+    ax = fig.subplots()
+    for label, result in results.items():
+        ax.plot(result.t, 1e3 * result.q[:, 3], label=label)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("x ligament distraction [mm] (< 0: femur into tibia)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.suptitle("Knee distraction with and without tibiofemoral contact")
     return fig
 
 

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from .coordinates import com_position, segment_points
 
 if TYPE_CHECKING:
+    from .impact import Impact
     from .model import LandingModel
 
 Array = NDArray[np.float64]
@@ -24,14 +25,15 @@ RECOVERY_TOLERANCE = np.deg2rad(1.0)
 class Energies:
     """Energy account of a trajectory, each of shape (N,) [J].
 
-    ``total = kinetic + gravitational + muscle_elastic + ligament_elastic - torque_work +
-    dissipated`` is constant along an exact solution.
+    ``total = kinetic + gravitational + muscle_elastic + ligament_elastic + contact_elastic -
+    torque_work + dissipated`` is constant along an exact solution.
     """
 
     kinetic: Array
     gravitational: Array
     muscle_elastic: Array
     ligament_elastic: Array
+    contact_elastic: Array
     torque_work: Array
     dissipated: Array
 
@@ -43,6 +45,7 @@ class Energies:
             + self.gravitational
             + self.muscle_elastic
             + self.ligament_elastic
+            + self.contact_elastic
             - self.torque_work
             + self.dissipated
         )
@@ -74,6 +77,9 @@ class SimulationResult:
         The solver's message.
     nfev
         Number of right-hand-side evaluations.
+    impact
+        The landing impact that gave the initial velocities, when the simulation started from
+        a drop height (:func:`kneelig.simulate_landing`); None otherwise.
     """
 
     model: LandingModel
@@ -86,6 +92,7 @@ class SimulationResult:
     status: int
     message: str
     nfev: int
+    impact: Impact | None = None
 
     @property
     def success(self) -> bool:
@@ -164,6 +171,11 @@ class SimulationResult:
             gravitational=p.total_mass * p.gravity * self.com_position[:, 1],
             muscle_elastic=p.muscles.potential_energy(self.q),
             ligament_elastic=p.ligament.potential_energy(self.q),
+            contact_elastic=(
+                np.zeros(self.t.size)
+                if p.bone_contact is None
+                else p.bone_contact.potential_energy(self.q)
+            ),
             torque_work=self.torque_work,
             dissipated=self.dissipated_work,
         )
@@ -181,8 +193,20 @@ class SimulationResult:
         peak = int(np.argmax(strain))
         final = np.rad2deg(self.q[-1, :3])
         energies = self.energies
+        p = self.model.parameters
+        body_weight = p.total_mass * p.gravity  # [N]
+        grf = self.ground_reaction()
         drift = np.max(np.abs(energies.total - energies.total[0]))
-        lines = [
+        lines = []
+        if self.impact is not None:
+            i = self.impact
+            lines.append(
+                f"impact from H = {i.drop_height:g} m ({i.method}, knee {i.knee}): "
+                f"qd0 = ({', '.join(f'{v:.4g}' for v in i.qd)}), foot impulse "
+                f"({i.foot_impulse[0]:.2f}, {i.foot_impulse[1]:.2f}) N s, "
+                f"{i.energy_lost:.1f} J of {i.kinetic_energy_before:.1f} J lost"
+            )
+        lines += [
             f"method {self.method}: {self.message} ({self.nfev} right-hand-side evaluations)",
             f"t = {self.t[0]:.3g} .. {self.t[-1]:.3g} s, {self.t.size} samples",
             "final angles θ1, θ2, θ3 = "
@@ -193,6 +217,8 @@ class SimulationResult:
             f"ligament distraction x: min {1e3 * np.min(self.q[:, 3]):+.2f} mm, "
             f"final {1e3 * self.q[-1, 3]:+.2f} mm (negative: femur and tibia overlap)",
             f"peak knee flexion {np.rad2deg(np.max(self.knee_flexion)):.1f}°",
+            f"peak vertical ground reaction {np.max(grf[:, 1]) / body_weight:.2f} BW "
+            f"(min {np.min(grf[:, 1]) / body_weight:.2f} BW; 1 BW = {body_weight:.1f} N)",
             f"energy balance: max drift {drift:.3g} J of {abs(energies.total[0]):.4g} J",
         ]
         return "\n".join(lines)

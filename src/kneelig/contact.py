@@ -1,0 +1,157 @@
+r"""Tibiofemoral (bone) contact: a compressive force on the knee coordinate for x < 0.
+
+The paper lets the femur pass into the tibia (x < 0) because it models no bone contact. This
+element adds one: a Hunt-Crossley contact on the penetration :math:`\delta = -x` [m],
+
+.. math::
+
+    F_c = \max\left(0,\; k_c \delta^{n} \left(1 + \tfrac32 \alpha \dot\delta\right)\right)
+    \quad (\delta > 0), \qquad F_c = 0 \quad (\delta \le 0)
+
+pushing the femur back out (generalized force :math:`+F_c` on x), with :math:`\dot\delta = -\dot x`.
+Its potential is :math:`V_c = k_c \delta^{n+1}/(n+1)` and it dissipates
+:math:`P_{diss} = (F_c - k_c\delta^n)\,\dot\delta \ge 0`.
+
+Constants. The stiffness comes from the elastic-foundation (Winkler) model of articular
+contact used in knee models (Blankevoort, Kuiper, Huiskes and Grootenboer, "Articular contact
+in a three-dimensional model of the knee", J. Biomech. 24(11), 1991; Bei and Fregly,
+"Multibody dynamic simulation of knee contact mechanics", Med. Eng. Phys. 26(9), 2004): a
+cartilage layer of total thickness h with Young's modulus E and Poisson's ratio ν has the
+foundation modulus :math:`K = (1-\nu) E / ((1+\nu)(1-2\nu))`; a condyle of radius R pressed a
+depth δ into it carries :math:`F = \pi R K \delta^2 / h`, so n = 2 and
+:math:`k_c = N \pi R K / h` for N condyles (four: two knees). Geometry: h = 4 mm (femoral plus
+tibial cartilage), R = 30 mm.
+
+The material constants depend on the loading rate. Those two models use the slow (drained)
+values E = 5 MPa, ν = 0.45, giving k_c ≈ 1.8e9 N/m² (:data:`DRAINED`). A landing loads the
+knee within milliseconds, where cartilage responds undrained: nearly incompressible and
+stiffer (Oloyede, Flachsmann and Broom, "The dramatic influence of loading velocity on the
+compressive response of articular cartilage", Connect. Tissue Res. 27(4), 1992). The default,
+:data:`IMPACT`, uses E = 10 MPa, ν = 0.49: k_c ≈ 1.6e10 N/m². With it the paper's landing
+(Table II) compresses the knee by at most 1.6 mm; with the drained values, 4.0 mm
+(``tests/test_contact.py``). The Hunt-Crossley damping factor α = 1 s/m is a cartilage-scale
+value: Hunt and Crossley ("Coefficient of restitution interpreted as damping in vibroimpact",
+J. Appl. Mech. 42(2), 1975) relate it to the coefficient of restitution by e ≈ 1 - α v, so
+e ≈ 0.5 for a 0.5 m/s impact; it is a modelling choice, not a measured property.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _checks
+from .forces import ForceElement
+
+CARTILAGE_THICKNESS = 4.0e-3
+"""Combined femoral and tibial cartilage thickness h [m]."""
+
+CONDYLE_RADIUS = 0.030
+"""Sagittal radius R of a femoral condyle [m]."""
+
+CONDYLES = 4
+"""Contacts carried by the lumped knee: two condyles in each of two knees."""
+
+
+@dataclass(frozen=True)
+class Cartilage:
+    """Elastic constants of articular cartilage for the elastic-foundation stiffness.
+
+    Attributes
+    ----------
+    modulus
+        Young's modulus E [Pa].
+    poisson
+        Poisson's ratio ν [1], in [0, 0.5).
+    """
+
+    modulus: float
+    poisson: float
+
+
+DRAINED = Cartilage(modulus=5.0e6, poisson=0.45)
+"""Slow-loading cartilage (Blankevoort et al. 1991; Bei and Fregly 2004)."""
+
+IMPACT = Cartilage(modulus=10.0e6, poisson=0.49)
+"""Cartilage loaded within milliseconds: undrained, nearly incompressible (Oloyede et al. 1992)."""
+
+
+def elastic_foundation_stiffness(
+    cartilage: Cartilage = IMPACT,
+    thickness: float = CARTILAGE_THICKNESS,
+    radius: float = CONDYLE_RADIUS,
+    contacts: int = CONDYLES,
+) -> float:
+    """k_c = N π R K / h [N/m²], K = (1-ν)E/((1+ν)(1-2ν)), so that F = k_c δ² (see module)."""
+    e = _checks.positive("cartilage.modulus", cartilage.modulus)
+    nu = _checks.non_negative("cartilage.poisson", cartilage.poisson)
+    if nu >= 0.5:
+        raise _checks.ParameterError("cartilage.poisson", f"must be in [0, 0.5), got {nu}")
+    h = _checks.positive("thickness", thickness)
+    r = _checks.positive("radius", radius)
+    n = _checks.positive("contacts", contacts)
+    foundation = (1 - nu) * e / ((1 + nu) * (1 - 2 * nu))  # [Pa]
+    return n * math.pi * r * foundation / h
+
+
+@dataclass(frozen=True)
+class BoneContact(ForceElement):
+    """Hunt-Crossley tibiofemoral contact acting on x < 0.
+
+    Attributes
+    ----------
+    stiffness
+        k_c [N/m^n], > 0.
+    exponent
+        n [1], >= 1.
+    damping
+        Hunt-Crossley α [s/m], >= 0.
+    """
+
+    stiffness: float = elastic_foundation_stiffness(IMPACT)
+    exponent: float = 2.0
+    damping: float = 1.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "stiffness", _checks.positive("bone_contact.stiffness", self.stiffness)
+        )
+        exponent = _checks.finite("bone_contact.exponent", self.exponent)
+        if exponent < 1.0:
+            raise _checks.ParameterError("bone_contact.exponent", f"must be >= 1, got {exponent}")
+        object.__setattr__(self, "exponent", exponent)
+        object.__setattr__(
+            self, "damping", _checks.non_negative("bone_contact.damping", self.damping)
+        )
+
+    def force(self, x: ArrayLike, xd: ArrayLike) -> NDArray[np.float64]:
+        """Contact force F_c [N], >= 0, pushing the femur out of the tibia."""
+        depth = np.maximum(-np.asarray(x, dtype=float), 0.0)
+        rate = -np.asarray(xd, dtype=float)
+        elastic = self.stiffness * depth**self.exponent
+        return np.asarray(np.maximum(elastic * (1.0 + 1.5 * self.damping * rate), 0.0))
+
+    def generalized_force(
+        self, t: float, q: NDArray[np.float64], qd: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Q = (0, 0, 0, +F_c) [N m, N m, N m, N]."""
+        force = np.zeros(4)
+        if q[3] < 0.0:
+            force[3] = float(self.force(q[3], qd[3]))
+        return force
+
+    def potential_energy(self, q: ArrayLike) -> NDArray[np.float64]:
+        """V_c = k_c δ^(n+1)/(n+1) [J]."""
+        depth = np.maximum(-np.asarray(q, dtype=float)[..., 3], 0.0)
+        return np.asarray(self.stiffness * depth ** (self.exponent + 1) / (self.exponent + 1))
+
+    def dissipated_power(self, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+        """(F_c - k_c δ^n) δ̇ [W], >= 0."""
+        x = np.asarray(q, dtype=float)[..., 3]
+        xd = np.asarray(qd, dtype=float)[..., 3]
+        depth = np.maximum(-x, 0.0)
+        elastic = self.stiffness * depth**self.exponent
+        return np.asarray((self.force(x, xd) - elastic) * -xd)

@@ -1,0 +1,71 @@
+"""A landing from a drop height, end to end: impact map, then the posture recovery."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import _checks
+from .errors import ParameterError
+from .impact import post_impact_velocity
+from .model import LandingModel
+from .paper import PAPER_POSTURE_DEG
+from .parameters import Parameters
+from .result import SimulationResult
+from .simulation import simulate
+
+PAPER_POSTURE = tuple(float(np.deg2rad(a)) for a in PAPER_POSTURE_DEG)
+"""The paper's landing posture (θ1, θ2, θ3) = (30°, 55°, 33°), in [rad]."""
+
+
+def simulate_landing(
+    model: LandingModel | Parameters,
+    drop_height: float,
+    posture: ArrayLike = PAPER_POSTURE,
+    *,
+    knee: str = "free",
+    initial_velocity: str = "impulse",
+    distraction: float = 0.0,
+    t_end: float = 1.0,
+    **simulate_options: Any,
+) -> SimulationResult:
+    """Land from a free fall of ``drop_height`` in ``posture`` and simulate the recovery.
+
+    Parameters
+    ----------
+    model
+        A landing model, or parameters to build one from.
+    drop_height
+        Free-fall height H [m], >= 0.
+    posture
+        Segment angles (θ1, θ2, θ3) at the impact [rad], shape (3,); default the paper's
+        (30°, 55°, 33°).
+    knee
+        ``"free"`` or ``"locked"`` during the impact instant (:func:`post_impact_velocity`).
+    initial_velocity
+        ``"impulse"`` (the impact map) or ``"paper"`` (the paper's method).
+    distraction
+        Knee distraction x at the impact [m] (default 0: the ligament at its rest length).
+    t_end
+        Duration [s].
+    **simulate_options
+        Passed to :func:`kneelig.simulate` (``method``, ``rtol``, ``atol``, ``t_eval``, ...).
+
+    Returns
+    -------
+    SimulationResult
+        With ``result.impact`` the impact that gave the initial velocities.
+    """
+    if isinstance(model, Parameters):
+        model = LandingModel(model)
+    angles = _checks.vector("posture", posture, 3)
+    x0 = _checks.finite("distraction", distraction)
+    if not np.all(np.abs(angles) < np.pi):
+        raise ParameterError("posture", f"angles must lie in (-π, π) rad, got {angles.tolist()}")
+    q0 = np.array([*angles, x0])
+    impact = post_impact_velocity(model, q0, drop_height, knee=knee, method=initial_velocity)
+    result = simulate(model, q0, impact.qd, t_end=t_end, **simulate_options)
+    return dataclasses.replace(result, impact=impact)

@@ -17,12 +17,16 @@ elements (:mod:`kneelig.muscles`, :mod:`kneelig.ligament`, :mod:`kneelig.torques
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from .coordinates import T_INV, T
 from .errors import ParameterError
+from .fast_dynamics import FastDynamics
+from .forces import ForceElement
 from .parameters import Parameters
 from .urdf import urdf_string
 
@@ -40,6 +44,10 @@ def check_state(name: str, value: ArrayLike) -> Array:
     if not np.all(np.isfinite(array)):
         raise ParameterError(name, f"must be finite, got {array.tolist()}")
     return array
+
+
+_FLOAT64 = np.dtype(np.float64)
+"""The dtype that :meth:`LandingModel.accelerations` takes without converting."""
 
 
 class LandingModel:
@@ -68,6 +76,19 @@ class LandingModel:
         self.pin_model.gravity.linear = np.array([0.0, 0.0, -parameters.gravity])
         self.pin_data: pin.Data = self.pin_model.createData()
         self.force_elements = parameters.force_elements()
+
+    @property
+    def force_elements(self) -> tuple[ForceElement, ...]:
+        """The force elements whose generalized forces make up Q (equation (5)).
+
+        Assigning a new sequence also rebuilds :attr:`fast_dynamics`.
+        """
+        return self._force_elements
+
+    @force_elements.setter
+    def force_elements(self, elements: Iterable[ForceElement]) -> None:
+        self._force_elements = tuple(elements)
+        self._fast = FastDynamics(self)
 
     # -- coordinates ---------------------------------------------------------------------
     @staticmethod
@@ -124,15 +145,43 @@ class LandingModel:
         """q̈ of equation (5) [rad/s², rad/s², rad/s², m/s²], shape (4,).
 
         One articulated-body (ABA) call on the joint torques τ_pin = T⁻ᵀ Q, mapped back by
-        q̈ = T⁻¹ q̈_pin.
+        q̈ = T⁻¹ q̈_pin, through the lean :class:`~kneelig.fast_dynamics.FastDynamics`
+        (equal to the readable :meth:`_readable_accelerations` to rounding).
+
+        Raises
+        ------
+        ParameterError
+            If ``q`` or ``qd`` is not 4 finite real numbers.
         """
-        return self._accelerations(float(t), check_state("q", q), check_state("qd", qd))
+        if type(q) is not np.ndarray or q.shape != (4,) or q.dtype is not _FLOAT64:
+            q = check_state("q", q)
+        if type(qd) is not np.ndarray or qd.shape != (4,) or qd.dtype is not _FLOAT64:
+            qd = check_state("qd", qd)
+        # the quick exits above leave finiteness to the check in FastDynamics
+        return self._fast.accelerations(float(t), q, qd, check=True)
 
     def _accelerations(self, t: float, q: Array, qd: Array) -> Array:
         """:meth:`accelerations` without the input checks (the integrator's inner loop)."""
+        return self._fast.accelerations(t, q, qd)
+
+    def _readable_accelerations(self, t: float, q: Array, qd: Array) -> Array:
+        r"""The readable q̈: sum the force elements, map, one ABA call, map back (unchecked).
+
+        .. math::
+
+            \ddot q = T^{-1}\, \mathrm{ABA}(T q,\ T \dot q,\ T^{-\top} Q(t, q, \dot q))
+
+        :class:`~kneelig.fast_dynamics.FastDynamics` computes the same with fewer
+        allocations; ``tests/test_fast_path.py`` holds the two equal.
+        """
         tau_pin = T_INV.T @ self._generalized_forces(t, q, qd)
         a_pin = pin.aba(self.pin_model, self.pin_data, T @ q, T @ qd, tau_pin)
         return np.asarray(T_INV @ a_pin)
+
+    @property
+    def fast_dynamics(self) -> FastDynamics:
+        """The lean evaluator of the equations of motion for :attr:`force_elements`."""
+        return self._fast
 
     # -- energy and kinematics ---------------------------------------------------------------
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:

@@ -6,22 +6,30 @@ coordinates and velocities, plus two quadratures for an exact energy account,
 :math:`W_{diss} = \int \sum P_{diss}\,dt` (work dissipated by the dampers [J]). Along any exact
 solution :math:`T + V - W_{in} + W_{diss}` is constant (:mod:`kneelig.forces`).
 
-Default method: ``"LSODA"`` at ``rtol = 1e-8``, ``atol = 1e-9``. The paper's landing is mildly
-stiff (the ligament's toe-to-linear spring and its 4000 N s/m damper act on ~60 kg in a few
-milliseconds, then the slow muscle-driven recovery follows); LSODA switches between a
-non-stiff Adams and a stiff BDF formula as the solution asks, and needs about half the
-right-hand-side evaluations of DOP853 for the same accuracy on the paper's landing (see
-``benchmarks/bench_dynamics.py``).
+Default method: ``"odeint"`` at ``rtol = 1e-8``, ``atol = 1e-9``: ODEPACK's LSODA, the same
+algorithm as ``solve_ivp``'s ``"LSODA"``, driven by :func:`scipy.integrate.odeint`, whose
+stepping loop runs in Fortran. The paper's landing is mildly stiff (the ligament's
+toe-to-linear spring and its 4000 N s/m damper act on ~60 kg in a few milliseconds, then the
+slow muscle-driven recovery follows); LSODA switches between a non-stiff Adams and a stiff BDF
+formula as the solution asks. Measured on the paper's 1-s landing at rtol 1e-8
+(``kneelig bench``, ``benchmarks/bench_dynamics.py``): among the ``solve_ivp`` methods LSODA
+needs the fewest right-hand-side evaluations (about 2 700, against 5 500 for DOP853, 6 000 for
+RK45, 3 600 for BDF and 10 500 for Radau) and the least time, but ``solve_ivp`` steps it from
+Python, at about 5 µs of driver overhead per evaluation, more than the evaluation itself
+(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 2.7 ×
+its evaluations. ``"odeint"`` takes about as many evaluations (about 2 660) at about 1.2 ×,
+to the same accuracy. ``"LSODA"`` and the other ``solve_ivp`` methods remain available.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
+from scipy.integrate import ODEintWarning, odeint, solve_ivp
 
 from . import _checks
 from .errors import IntegrationError, ParameterError
@@ -33,32 +41,95 @@ Array = NDArray[np.float64]
 SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 """``solve_ivp`` methods kneelig accepts."""
 
-METHODS = (*SOLVE_IVP_METHODS, "RK4")
-"""All methods: the solve_ivp ones and the paper's fixed-step classic Runge-Kutta."""
+METHODS = (*SOLVE_IVP_METHODS, "odeint", "RK4")
+"""All methods: the solve_ivp ones, ODEPACK's LSODA through ``odeint``, and the paper's
+fixed-step classic Runge-Kutta."""
 
-DEFAULT_METHOD = "LSODA"
+DEFAULT_METHOD = "odeint"
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-9
 DEFAULT_OUTPUT_STEP = 1e-3
 """Spacing [s] of the default output times."""
 DEFAULT_RK4_STEP = 1e-5
 """The classic RK4's default fixed step [s]."""
+ODEINT_MAX_STEPS = 1_000_000
+"""The most steps ``"odeint"`` may take between two output times."""
 
 
-def state_derivative(model: LandingModel) -> Callable[[float, Array], Array]:
-    """The right-hand side f(t, y) of the augmented state y = [q, qd, W_in, W_diss]."""
+def state_derivative(model: LandingModel, *, fast: bool = True) -> Callable[[float, Array], Array]:
+    r"""The right-hand side f(t, y) of the augmented state y = [q, qd, W_in, W_diss].
+
+    .. math::
+
+        \dot y = [\dot q,\ \ddot q(t, q, \dot q),\ \textstyle\sum P_{in},\ \sum P_{diss}]
+
+    Parameters
+    ----------
+    model
+        The landing model.
+    fast
+        Use :meth:`kneelig.fast_dynamics.FastDynamics.state_derivative` (one Pinocchio call,
+        no per-call allocation for the muscles, ligament and torques). With ``False``, or for
+        a subclass of :class:`LandingModel` that overrides ``_accelerations`` or
+        ``_generalized_forces``, the readable path: ``model._accelerations`` and the sum of
+        each element's ``input_power`` and ``dissipated_power``.
+
+    Returns
+    -------
+    callable
+        ``f(t [s], y (10,)) -> dy/dt (10,)``, a new array on each call.
+    """
+    own_accelerations = type(model)._accelerations is not LandingModel._accelerations
+    own_forces = type(model)._generalized_forces is not LandingModel._generalized_forces
+    if fast and not own_accelerations and not own_forces:
+        return model.fast_dynamics.state_derivative
+    # the readable path; a subclass's own _accelerations rules, else the readable q̈, which
+    # sums _generalized_forces
+    accelerations = model._accelerations if own_accelerations else model._readable_accelerations
     elements = model.force_elements
 
     def rhs(t: float, y: Array) -> Array:
         q, qd = y[:4], y[4:8]
         dy = np.empty(10)
         dy[:4] = qd
-        dy[4:8] = model._accelerations(t, q, qd)
+        dy[4:8] = accelerations(t, q, qd)
         dy[8] = sum(float(e.input_power(t, q, qd)) for e in elements)
         dy[9] = sum(float(e.dissipated_power(q, qd)) for e in elements)
         return dy
 
     return rhs
+
+
+def _odeint(
+    rhs: Callable[[float, Array], Array], y0: Array, times: Array, rtol: float, atol: float
+) -> tuple[Array, int, str]:
+    """ODEPACK's LSODA through :func:`scipy.integrate.odeint`: (ys at ``times``, nfev, message).
+
+    ``odeint`` starts at ``times[0]``, so t = 0 is prepended when the output starts later;
+    ``tcrit`` keeps it from evaluating beyond the last output time.
+    """
+    starts_at_zero = bool(times[0] == 0.0)
+    grid = times if starts_at_zero else np.concatenate([[0.0], times])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ODEintWarning)  # its message is raised below instead
+        ys, info = odeint(
+            rhs,
+            y0,
+            grid,
+            rtol=rtol,
+            atol=atol,
+            tcrit=grid[-1:],
+            mxstep=ODEINT_MAX_STEPS,
+            full_output=True,
+            tfirst=True,
+        )
+    message = str(info["message"])
+    if message != "Integration successful.":
+        reached = np.asarray(info["tcur"], dtype=float)
+        t_failed = float(reached[reached > 0.0].max()) if np.any(reached > 0.0) else 0.0
+        raise IntegrationError(f"odeint: {message}", t_failed)
+    evaluations = int(info["nfe"][-1]) if len(info["nfe"]) else 0
+    return (ys if starts_at_zero else ys[1:]), evaluations, message
 
 
 def _output_times(t_end: float, t_eval: ArrayLike | None) -> Array:
@@ -132,10 +203,11 @@ def simulate(
     t_end
         Final time [s], > 0.
     method
-        One of :data:`METHODS`: a ``solve_ivp`` method, or ``"RK4"`` for the paper's
-        fixed-step classic Runge-Kutta.
+        One of :data:`METHODS`: a ``solve_ivp`` method, ``"odeint"`` (the default, ODEPACK's
+        LSODA with its Fortran driver) or ``"RK4"`` for the paper's fixed-step classic
+        Runge-Kutta.
     rtol, atol
-        Relative and absolute tolerances of the ``solve_ivp`` methods, > 0.
+        Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.
     t_eval
         Output times [s] in [0, t_end], increasing; default every 1 ms from 0 to t_end.
     step
@@ -169,6 +241,9 @@ def simulate(
     if method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)
         status, message = 0, f"classic RK4 with fixed steps <= {step:g} s finished"
+    elif method == "odeint":
+        ys, evaluations, message = _odeint(rhs, y0, times, rtol, atol)
+        status = 0
     else:
         solution = solve_ivp(
             rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol

@@ -1,0 +1,264 @@
+"""The fast path (kneelig.fast_dynamics) equals the readable path to 1e-12, relative."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import kneelig
+from conftest import random_states
+from kneelig.fast_dynamics import FastDynamics
+from kneelig.forces import ForceElement
+from kneelig.simulation import _classic_rk4, state_derivative
+
+RTOL = 1e-12
+
+
+def assert_close(actual: np.ndarray, expected: np.ndarray) -> None:
+    """Equal to RTOL relative to the vector's size (entries near zero do not need 1e-12 alone)."""
+    scale = max(1.0, float(np.max(np.abs(expected))))
+    np.testing.assert_allclose(actual, expected, rtol=RTOL, atol=RTOL * scale)
+
+
+class SpringOnX(ForceElement):
+    """A generic element the fast path does not know: spring, damper and a driven force on x."""
+
+    def generalized_force(self, t, q, qd):
+        force = np.zeros(4)
+        force[3] = -2.0e4 * q[3] - 50.0 * qd[3] + 300.0 * np.cos(20.0 * t)
+        force[0] = 5.0 * np.sin(q[1])  # a coupling, so the element touches an angle too
+        return force
+
+    def potential_energy(self, q):
+        return 1.0e4 * np.asarray(q)[..., 3] ** 2
+
+    def dissipated_power(self, q, qd):
+        return 50.0 * np.asarray(qd)[..., 3] ** 2
+
+    def input_power(self, t, q, qd):
+        q, qd = np.asarray(q), np.asarray(qd)
+        return (
+            300.0 * np.cos(20.0 * np.asarray(t)) * qd[..., 3] + 5.0 * np.sin(q[..., 1]) * qd[..., 0]
+        )
+
+
+class StifferMuscles(kneelig.Muscles):
+    """A subclass of a specialised type: the fast path must take it through the interface."""
+
+    def generalized_force(self, t, q, qd):
+        return 1.5 * super().generalized_force(t, q, qd)
+
+
+def paper_model() -> kneelig.LandingModel:
+    return kneelig.LandingModel(kneelig.Parameters.paper())
+
+
+def contact_model() -> kneelig.LandingModel:
+    return kneelig.LandingModel(kneelig.Parameters.paper(bone_contact=True))
+
+
+def extra_element_model() -> kneelig.LandingModel:
+    model = kneelig.LandingModel(kneelig.Parameters.from_subject(62.0, 1.70))
+    model.force_elements = (*model.force_elements, SpringOnX(), StifferMuscles())
+    return model
+
+
+def no_torques_model() -> kneelig.LandingModel:
+    model = kneelig.LandingModel(kneelig.Parameters.paper())
+    model.force_elements = (model.parameters.muscles, model.parameters.ligament)
+    return model
+
+
+MODELS = {
+    "paper": paper_model,
+    "bone_contact": contact_model,
+    "extra_elements": extra_element_model,
+    "no_torques": no_torques_model,
+}
+
+
+@pytest.fixture(scope="module", params=list(MODELS))
+def model(request) -> kneelig.LandingModel:
+    return MODELS[request.param]()
+
+
+def test_elements_are_all_included(model) -> None:
+    fast = model.fast_dynamics
+    assert fast.elements == model.force_elements
+    assert set(map(id, fast.generic_elements + fast.specialised_elements)) == set(
+        map(id, model.force_elements)
+    )
+
+
+def test_contact_and_extras_go_generic() -> None:
+    assert [type(e).__name__ for e in contact_model().fast_dynamics.generic_elements] == [
+        "BoneContact"
+    ]
+    generic = extra_element_model().fast_dynamics.generic_elements
+    assert [type(e) for e in generic] == [SpringOnX, StifferMuscles]
+
+
+@pytest.mark.parametrize(("t", "q", "qd"), random_states(40, seed=2026))
+def test_accelerations_equal_readable_path(model, t, q, qd) -> None:
+    expected = model._readable_accelerations(t, q, qd)
+    assert_close(model.fast_dynamics.accelerations(t, q, qd), expected)
+    assert_close(model._accelerations(t, q, qd), expected)
+    assert_close(model.accelerations(t, q, qd), expected)
+    assert_close(model.accelerations(t, list(q), tuple(qd)), expected)
+
+
+@pytest.mark.parametrize(("t", "q", "qd"), random_states(40, seed=7))
+def test_state_derivative_equals_readable_path(model, t, q, qd) -> None:
+    y = np.concatenate([q, qd, [1.5, 2.5]])
+    fast, readable = state_derivative(model), state_derivative(model, fast=False)
+    assert fast == model.fast_dynamics.state_derivative
+    assert_close(fast(t, y), readable(t, y))
+    # a fresh array on every call: the integrators keep the ones they are given
+    assert fast(t, y) is not fast(t, y)
+
+
+def test_readable_path_is_the_sum_of_the_elements(model) -> None:
+    t, q, qd = random_states(1, seed=3)[0]
+    forces = sum(e.generalized_force(t, q, qd) for e in model.force_elements)
+    mass = model.mass_matrix(q)
+    bias = model.nonlinear_effects(q, qd)
+    assert_close(model._readable_accelerations(t, q, qd), np.linalg.solve(mass, forces - bias))
+
+
+def test_ligament_branches_and_boundaries() -> None:
+    model = paper_model()
+    lig = model.parameters.ligament
+    edge = 2.0 * lig.strain_level * lig.rest_length
+    for x in (-0.01, 0.0, 1e-4, edge, np.nextafter(edge, 1.0), 0.01, 0.05):
+        q = np.array([0.3, 0.4, 0.2, x])
+        qd = np.array([1.0, -2.0, 0.5, 0.3])
+        assert_close(model.accelerations(0.02, q, qd), model._readable_accelerations(0.02, q, qd))
+
+
+@pytest.mark.parametrize("factory", [paper_model, contact_model, extra_element_model])
+def test_whole_trajectory_equal(factory) -> None:
+    model = factory()
+    q0, qd0 = kneelig.paper_initial_state()
+    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    times = np.linspace(0.0, 0.1, 21)
+    fast, evaluations = _classic_rk4(state_derivative(model), y0, times, 1e-4)
+    readable, _ = _classic_rk4(state_derivative(model, fast=False), y0, times, 1e-4)
+    assert evaluations == 4000
+    for row_fast, row_readable in zip(fast, readable, strict=True):
+        assert_close(row_fast, row_readable)
+
+
+def test_simulate_equals_readable_integration() -> None:
+    """simulate() integrates the fast right-hand side: same trajectory as the readable one."""
+    model = paper_model()
+    q0, qd0 = kneelig.paper_initial_state()
+    result = kneelig.simulate(model, q0, qd0, t_end=0.05, method="RK4", step=1e-4)
+    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    readable, _ = _classic_rk4(state_derivative(model, fast=False), y0, result.t, 1e-4)
+    assert_close(result.q, readable[:, :4])
+    assert_close(result.dissipated_work, readable[:, 9])
+
+
+def test_replacing_force_elements_rebuilds_the_fast_path() -> None:
+    model = paper_model()
+    old = model.fast_dynamics
+    model.force_elements = [model.parameters.muscles]
+    assert model.fast_dynamics is not old and model.force_elements == (model.parameters.muscles,)
+    t, q, qd = random_states(1, seed=11)[0]
+    assert_close(model.accelerations(t, q, qd), model._readable_accelerations(t, q, qd))
+
+
+class OwnForces(kneelig.LandingModel):
+    """A subclass that changes Q: simulate() must follow it (the readable path)."""
+
+    def _generalized_forces(self, t, q, qd):
+        return super()._generalized_forces(t, q, qd) + np.array([0.0, 0.0, 0.0, 100.0])
+
+
+def test_subclass_overrides_take_the_readable_path() -> None:
+    model = OwnForces(kneelig.Parameters.paper())
+    rhs = state_derivative(model)
+    assert rhs != model.fast_dynamics.state_derivative
+    t, q, qd = random_states(1, seed=5)[0]
+    y = np.concatenate([q, qd, [0.0, 0.0]])
+    assert_close(rhs(t, y)[4:8], model._readable_accelerations(t, q, qd))
+    plain = paper_model()._readable_accelerations(t, q, qd)
+    assert not np.allclose(rhs(t, y)[4:8], plain)
+
+
+@pytest.mark.parametrize(
+    ("name", "q", "qd"),
+    [
+        ("q", [0.1, np.nan, 0.0, 0.0], [0.0] * 4),
+        ("qd", [0.1, 0.0, 0.0, 0.0], [0.0, np.inf, 0.0, 0.0]),
+        ("q", [0.1, 0.2, 0.3], [0.0] * 4),
+        ("qd", [0.0] * 4, np.zeros((4, 1))),
+        ("q", "abcd", [0.0] * 4),
+    ],
+)
+def test_accelerations_check_their_input(name, q, qd) -> None:
+    model = paper_model()
+    with pytest.raises(kneelig.ParameterError, match=name):
+        model.accelerations(0.0, np.asarray(q) if name != "q" else q, qd)
+
+
+def test_accelerations_check_finite_arrays() -> None:
+    model = paper_model()
+    q = np.array([0.1, 0.2, -np.inf, 0.0])
+    with pytest.raises(kneelig.ParameterError, match="q"):
+        model.accelerations(0.0, q, np.zeros(4))
+    huge = np.array([1e308, 1e308, 0.0, 0.0])  # finite, but its sum overflows
+    assert model.accelerations(0.0, np.zeros(4), np.zeros(4)).shape == (4,)
+    with np.errstate(all="ignore"):
+        model.accelerations(0.0, np.zeros(4), huge)  # no ParameterError: the values are finite
+
+
+def test_without_a_ligament_the_knee_is_free() -> None:
+    model = paper_model()
+    model.force_elements = (model.parameters.muscles, model.parameters.torques)
+    fast = model.fast_dynamics
+    assert isinstance(fast, FastDynamics) and len(fast.specialised_elements) == 2
+    t, q, qd = random_states(1, seed=9)[0]
+    assert_close(model.accelerations(t, q, qd), model._readable_accelerations(t, q, qd))
+
+
+def test_odeint_matches_solve_ivp_lsoda() -> None:
+    model = paper_model()
+    q0, qd0 = kneelig.paper_initial_state()
+    reference = kneelig.simulate(model, q0, qd0, t_end=0.2, method="DOP853", rtol=1e-12, atol=1e-12)
+    default = kneelig.simulate(model, q0, qd0, t_end=0.2)
+    assert default.method == "odeint" and default.success and default.nfev > 0
+    np.testing.assert_allclose(default.q, reference.q, rtol=0, atol=2e-5)
+
+
+def test_odeint_output_times_after_zero() -> None:
+    model = paper_model()
+    q0, qd0 = kneelig.paper_initial_state()
+    result = kneelig.simulate(model, q0, qd0, t_end=0.1, t_eval=[0.05, 0.1])
+    full = kneelig.simulate(model, q0, qd0, t_end=0.1, t_eval=np.linspace(0.0, 0.1, 3))
+    assert result.t.tolist() == [0.05, 0.1]
+    np.testing.assert_allclose(result.q, full.q[1:], rtol=0, atol=1e-7)
+
+
+class BreaksDown(kneelig.LandingModel):
+    def _accelerations(self, t, q, qd):
+        return np.full(4, np.nan) if t > 0.05 else super()._accelerations(t, q, qd)
+
+
+def test_odeint_failure_raises() -> None:
+    model = BreaksDown(kneelig.Parameters.paper())
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match="odeint") as info:
+        kneelig.simulate(model, q0, qd0, t_end=0.2, method="odeint")
+    assert 0.04 < info.value.t_failed <= 0.2
+
+
+def test_odeint_excess_work_raises() -> None:
+    p = kneelig.Parameters.paper()
+    stiff = dataclasses.replace(p, ligament=dataclasses.replace(p.ligament, stiffness=1e20))
+    model = kneelig.LandingModel(stiff)
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match="odeint"):
+        kneelig.simulate(model, q0, qd0, t_end=0.2, rtol=1e-3, atol=1e-30)

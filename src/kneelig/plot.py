@@ -1,8 +1,11 @@
 """Matplotlib figures of a simulated landing.
 
 Each function takes a :class:`~kneelig.result.SimulationResult`, draws on a new figure and
-returns it; :func:`save` writes PNGs. The functions use matplotlib's object API only, so they
-work under the headless Agg backend (scripts select it before importing pyplot).
+returns it: :func:`coordinates` (the paper's Fig. 2), :func:`stick_figures` (Fig. 3, at any
+times), :func:`ligament`, :func:`energies`, :func:`ground_reaction` and
+:func:`distraction_comparison`; :func:`save` writes PNGs. The functions use matplotlib's object
+API only, so they work under the headless Agg backend (scripts select it before importing
+pyplot).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from .errors import ParameterError
 from .result import SimulationResult
 from .urdf import COLOURS
 
@@ -45,7 +49,16 @@ def coordinates(result: SimulationResult) -> Figure:
 
 
 def stick_figures(result: SimulationResult, times: Sequence[float] = (0.0, 0.5, 1.0)) -> Figure:
-    """The paper's Fig. 3: the chain in the sagittal plane at the sample nearest each time [s]."""
+    """The paper's Fig. 3: the chain in the sagittal plane at the sample nearest each time [s].
+
+    ``times`` must be non-empty and within the result's time span.
+    """
+    times = tuple(float(time) for time in times)
+    if not times or min(times) < result.t[0] or max(times) > result.t[-1]:
+        raise ParameterError(
+            "times",
+            f"must be 1 or more times in [{result.t[0]:g}, {result.t[-1]:g}] s, got {times}",
+        )
     points = result.points()
     fig = Figure(figsize=(3.2 * len(times), 5.8), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(times), sharey=True))
@@ -124,29 +137,6 @@ def energies(result: SimulationResult) -> Figure:
     return fig
 
 
-def ground_reaction(result: SimulationResult) -> Figure:
-    """Ground reaction force on the feet in body weights [BW] against time [s].
-
-    Vertical (Y, up) and horizontal (X, anterior) components of
-    :meth:`~kneelig.result.SimulationResult.ground_reaction`, divided by m_total g.
-    """
-    p = result.model.parameters
-    body_weight = p.total_mass * p.gravity  # [N]
-    grf = result.ground_reaction() / body_weight
-    fig = Figure(figsize=(8, 4.5), layout="constrained")
-    ax = fig.subplots()
-    ax.plot(result.t, grf[:, 1], color="C0", label="vertical (Y)")
-    ax.plot(result.t, grf[:, 0], color="C1", label="horizontal (X, anterior)")
-    ax.axhline(1.0, ls="--", color="0.5", lw=0.8, label="1 BW (standing)")
-    ax.axhline(0.0, color="0.6", lw=0.8)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel(f"ground reaction force [BW = {body_weight:.0f} N]")
-    ax.legend(loc="upper right")
-    ax.grid(alpha=0.3)
-    fig.suptitle("Ground reaction force on the feet")
-    return fig
-
-
 def distraction_comparison(results: dict[str, SimulationResult]) -> Figure:
     """The knee distraction x [mm] of several landings against time [s], one curve each."""
     fig = Figure(figsize=(8, 4.5), layout="constrained")
@@ -159,6 +149,33 @@ def distraction_comparison(results: dict[str, SimulationResult]) -> Figure:
     ax.legend()
     ax.grid(alpha=0.3)
     fig.suptitle("Knee distraction with and without tibiofemoral contact")
+    return fig
+
+
+def ground_reaction(result: SimulationResult, zoom: float = 3.0) -> Figure:
+    """Ground reaction force on the feet [body weights] against time [s].
+
+    The top panel shows the whole range; the bottom one the same curves within ±``zoom``
+    body weights, where the settling towards standing (X = 0, Y = 1) shows.
+    """
+    if not zoom > 0.0:
+        raise ParameterError("zoom", f"must be > 0 body weights, got {zoom!r}")
+    p = result.model.parameters
+    grf = result.ground_reaction() / (p.total_mass * p.gravity)
+    fig = Figure(figsize=(8, 6), layout="constrained")
+    ax_full, ax_zoom = fig.subplots(2, 1, sharex=True)
+    for ax in (ax_full, ax_zoom):
+        ax.plot(result.t, grf[:, 0], color="C0", label="X anterior")
+        ax.plot(result.t, grf[:, 1], color="C3", label="Y vertical")
+        ax.axhline(1.0, ls="--", color="0.4", lw=0.8, label="body weight")
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.grid(alpha=0.3)
+    ax_full.set_ylabel("GRF [body weights]")
+    ax_full.legend(loc="lower right", fontsize=8)
+    ax_zoom.set_ylim(-zoom, zoom)
+    ax_zoom.set_ylabel(f"GRF, ±{zoom:g} BW [body weights]")
+    ax_zoom.set_xlabel("time [s]")
+    fig.suptitle(f"Ground reaction force on the feet (1 BW = {p.total_mass * p.gravity:.0f} N)")
     return fig
 
 

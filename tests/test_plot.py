@@ -1,0 +1,51 @@
+"""Every figure of kneelig.plot draws and saves a PNG with labelled axes and units."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+import kneelig
+from kneelig import plot
+
+FIGURES = {
+    "coordinates": plot.coordinates,
+    "stick_figures": lambda result: plot.stick_figures(result, (0.0, 0.044, 0.3, 1.0)),
+    "ligament": plot.ligament,
+    "energies": plot.energies,
+    "ground_reaction": plot.ground_reaction,
+}
+
+
+@pytest.mark.parametrize("name", sorted(FIGURES))
+def test_figure_has_labelled_axes_with_units(paper_landing, name, tmp_path) -> None:
+    fig = FIGURES[name](paper_landing)
+    assert isinstance(fig, Figure)
+    for ax in fig.axes:
+        assert ax.lines, f"{name}: an axis without curves"
+        labels = [label for label in (ax.get_xlabel(), ax.get_ylabel()) if label]
+        assert all("[" in label and "]" in label for label in labels), labels
+    bottom = fig.axes[-1] if name != "stick_figures" else fig.axes[0]
+    assert bottom.get_xlabel()
+    path = plot.save(fig, tmp_path / f"{name}.png")
+    assert path.stat().st_size > 10_000
+
+
+def test_ground_reaction_is_in_body_weights(paper_landing) -> None:
+    fig = plot.ground_reaction(paper_landing)
+    vertical = fig.axes[0].lines[1].get_ydata()
+    p = paper_landing.model.parameters
+    expected = paper_landing.ground_reaction()[:, 1] / (p.total_mass * p.gravity)
+    np.testing.assert_allclose(vertical, expected)
+
+
+@pytest.mark.parametrize("times", [(), (-0.1,), (0.5, 2.0)])
+def test_stick_figures_rejects_times_outside_the_result(paper_landing, times) -> None:
+    with pytest.raises(kneelig.ParameterError, match="times"):
+        plot.stick_figures(paper_landing, times)
+
+
+def test_ground_reaction_rejects_bad_zoom(paper_landing) -> None:
+    with pytest.raises(kneelig.ParameterError, match="zoom"):
+        plot.ground_reaction(paper_landing, zoom=0.0)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -255,10 +253,9 @@ def test_odeint_failure_raises() -> None:
     assert 0.04 < info.value.t_failed <= 0.2
 
 
-def test_odeint_excess_work_raises() -> None:
-    p = kneelig.Parameters.paper()
-    stiff = dataclasses.replace(p, ligament=dataclasses.replace(p.ligament, stiffness=1e20))
-    model = kneelig.LandingModel(stiff)
+def test_odeint_excess_work_raises(monkeypatch) -> None:
+    monkeypatch.setattr(kneelig.simulation, "ODEINT_MAX_STEPS", 20)
     q0, qd0 = kneelig.paper_initial_state()
-    with pytest.raises(kneelig.IntegrationError, match="odeint"):
-        kneelig.simulate(model, q0, qd0, t_end=0.2, rtol=1e-3, atol=1e-30)
+    with pytest.raises(kneelig.IntegrationError, match="odeint: Excess work") as info:
+        kneelig.simulate(paper_model(), q0, qd0, t_end=0.2, t_eval=[0.0, 0.2])
+    assert 0.0 < info.value.t_failed < 0.2

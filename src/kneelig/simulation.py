@@ -52,8 +52,9 @@ DEFAULT_OUTPUT_STEP = 1e-3
 """Spacing [s] of the default output times."""
 DEFAULT_RK4_STEP = 1e-5
 """The classic RK4's default fixed step [s]."""
-ODEINT_MAX_STEPS = 1_000_000
-"""The most steps ``"odeint"`` may take between two output times."""
+ODEINT_MAX_STEPS = 100_000
+"""The most steps ``"odeint"`` may take between two output times (the paper's landing takes
+about 1 300 in all)."""
 
 
 def state_derivative(model: LandingModel, *, fast: bool = True) -> Callable[[float, Array], Array]:

@@ -1,0 +1,373 @@
+r"""Time the dynamics calls and the paper's landing (``kneelig bench``, ``benchmarks/``).
+
+Four parts, each with warm-up and repeats, reported as the median and the spread (the
+interquartile range, q75 - q25):
+
+1. bare Pinocchio on the URDF model: ``crba``, ``rnea``, ``aba``, ``computeCoriolisMatrix``
+   [µs per call];
+2. kneelig's :class:`~kneelig.model.LandingModel`: ``mass_matrix``, ``coriolis_matrix``,
+   ``gravity_vector``, ``generalized_forces``, ``accelerations`` [µs per call];
+3. the paper's landing (Table I, Table II, 1 s) with each method of
+   :data:`kneelig.simulation.METHODS` at rtol 1e-8, atol 1e-9 (RK4 at its default step): wall
+   time [ms], right-hand-side evaluations, and the final-state error
+   :math:`\max_i |q_i(t_{end}) - q_{ref,i}(t_{end})|` [rad or m] against DOP853 at rtol = atol =
+   1e-13;
+4. landings per second for a batch of landings from seeded postures near Table II's.
+
+The calls of parts 1 and 2 are timed interleaved (one repeat of each in turn), so that the
+ratios of one run share the machine's state. Two targets are checked as ratios:
+
+.. math::
+
+    r_{acc} = \frac{t(\texttt{accelerations})}{t(\texttt{pin.aba})} \le 2.5, \qquad
+    r_{landing} = \frac{t(\text{landing, default method})}
+                       {n_{eval}\; t(\texttt{accelerations})} \le 1.5
+
+``quick=True`` is a smoke run for CI (few repeats, a 20 ms landing); its numbers mean little.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import scipy
+
+from .coordinates import T
+from .model import LandingModel
+from .paper import paper_initial_state
+from .parameters import Parameters
+from .simulation import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, METHODS, simulate
+
+ACCELERATIONS_TARGET = 2.5
+"""Target of ``accelerations`` / bare ``pin.aba`` [1]."""
+
+LANDING_TARGET = 1.5
+"""Target of the default landing's time / (evaluations × ``accelerations``) [1]."""
+
+
+@dataclass(frozen=True)
+class CallTiming:
+    """Time per call of one function [µs]: median and interquartile range over repeats."""
+
+    name: str
+    median_us: float
+    spread_us: float
+    repeats: int
+    calls_per_repeat: int
+
+
+@dataclass(frozen=True)
+class LandingTiming:
+    """One landing with one method: wall time [ms], evaluations and final-state error."""
+
+    method: str
+    t_end: float
+    median_ms: float
+    spread_ms: float
+    repeats: int
+    nfev: int
+    final_error: float
+    per_evaluation_us: float
+    overhead_ratio: float
+    """Wall time / (nfev × the median ``accelerations`` call) [1]."""
+
+
+@dataclass(frozen=True)
+class BenchmarkReport:
+    """Everything one benchmark run measured; :meth:`to_json` and :meth:`table` present it."""
+
+    machine: dict[str, Any]
+    quick: bool
+    calls: list[CallTiming]
+    landings: list[LandingTiming]
+    batch_size: int
+    batch_seconds: float
+    landings_per_second: float
+    targets: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def call(self, name: str) -> CallTiming:
+        """The timing of the call named ``name``."""
+        return next(c for c in self.calls if c.name == name)
+
+    def to_json(self) -> str:
+        """The report as indented JSON."""
+        return json.dumps(asdict(self), indent=2)
+
+    def table(self) -> str:
+        """The report as a plain-text table."""
+        lines = [
+            f"kneelig benchmark{' (quick)' if self.quick else ''}: "
+            f"{self.machine['date']}, {self.machine['cpu']}, {self.machine['nproc']} cores, "
+            f"Python {self.machine['python']}, Pinocchio {self.machine['pinocchio']}",
+            "",
+            f"{'call':<34} {'median [µs]':>12} {'spread [µs]':>12}",
+        ]
+        for c in self.calls:
+            lines.append(f"{c.name:<34} {c.median_us:>12.2f} {c.spread_us:>12.2f}")
+        lines += [
+            "",
+            f"paper's landing, t = 0..{self.landings[0].t_end:g} s, rtol {DEFAULT_RTOL:g}, "
+            f"atol {DEFAULT_ATOL:g} (RK4: fixed step)",
+            f"{'method':<10} {'time [ms]':>10} {'spread':>8} {'RHS evals':>10} "
+            f"{'µs/eval':>8} {'× accel.':>9} {'final |Δq|':>11}",
+        ]
+        for r in self.landings:
+            mark = " (default)" if r.method == DEFAULT_METHOD else ""
+            lines.append(
+                f"{r.method:<10} {r.median_ms:>10.1f} {r.spread_ms:>8.1f} {r.nfev:>10d} "
+                f"{r.per_evaluation_us:>8.2f} {r.overhead_ratio:>9.2f} {r.final_error:>11.1e}"
+                f"{mark}"
+            )
+        lines += [
+            "",
+            f"batch: {self.batch_size} landings ({DEFAULT_METHOD}) in {self.batch_seconds:.2f} s"
+            f" = {self.landings_per_second:.1f} landings/s (one process)",
+            "",
+        ]
+        for name, target in self.targets.items():
+            verdict = "met" if target["met"] else "NOT met"
+            lines.append(
+                f"target {name}: {target['ratio']:.2f} <= {target['limit']:g}  {verdict}"
+                f"  ({target['definition']})"
+            )
+        return "\n".join(lines)
+
+
+def machine_info() -> dict[str, Any]:
+    """Date, CPU model, core count and the versions that the timings depend on."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as cpuinfo:
+            for line in cpuinfo:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:  # pragma: no cover - not Linux
+        pass
+    return {
+        "date": datetime.date.today().isoformat(),
+        "cpu": cpu,
+        "nproc": os.cpu_count(),
+        "python": platform.python_version(),
+        "pinocchio": str(pin.__version__),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "platform": sys.platform,
+        "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE"),
+    }
+
+
+def _spread(samples: Sequence[float]) -> float:
+    """Interquartile range of ``samples`` (0 for fewer than two)."""
+    if len(samples) < 2:
+        return 0.0
+    q25, _, q75 = statistics.quantiles(samples, n=4, method="inclusive")
+    return float(q75 - q25)
+
+
+def time_calls(
+    functions: dict[str, Callable[[], object]], *, number: int, repeats: int, warmup: int
+) -> list[CallTiming]:
+    """Time each function [µs per call], interleaved: repeat r times every function in turn.
+
+    Parameters
+    ----------
+    functions
+        Name -> a function of no arguments.
+    number
+        Calls per repeat.
+    repeats
+        Repeats per function; the median and spread are over these.
+    warmup
+        Untimed calls of each function first.
+    """
+    for func in functions.values():
+        for _ in range(warmup):
+            func()
+    samples: dict[str, list[float]] = {name: [] for name in functions}
+    clock = time.perf_counter
+    for _ in range(repeats):
+        for name, func in functions.items():
+            loop = range(number)
+            start = clock()
+            for _ in loop:
+                func()
+            samples[name].append((clock() - start) / number * 1e6)
+    return [
+        CallTiming(name, statistics.median(s), _spread(s), repeats, number)
+        for name, s in samples.items()
+    ]
+
+
+def _call_functions(model: LandingModel) -> dict[str, Callable[[], object]]:
+    q0, qd0 = paper_initial_state()
+    q_pin, v_pin = T @ q0, T @ qd0
+    tau_pin = np.linalg.solve(T.T, model.generalized_forces(0.01, q0, qd0))
+    pm, pd = model.pin_model, model.pin_data
+    return {
+        "pin.crba": lambda: pin.crba(pm, pd, q_pin),
+        "pin.rnea": lambda: pin.rnea(pm, pd, q_pin, v_pin, tau_pin),
+        "pin.aba": lambda: pin.aba(pm, pd, q_pin, v_pin, tau_pin),
+        "pin.computeCoriolisMatrix": lambda: pin.computeCoriolisMatrix(pm, pd, q_pin, v_pin),
+        "LandingModel.mass_matrix": lambda: model.mass_matrix(q0),
+        "LandingModel.coriolis_matrix": lambda: model.coriolis_matrix(q0, qd0),
+        "LandingModel.gravity_vector": lambda: model.gravity_vector(q0),
+        "LandingModel.generalized_forces": lambda: model.generalized_forces(0.01, q0, qd0),
+        "LandingModel.accelerations": lambda: model.accelerations(0.01, q0, qd0),
+    }
+
+
+def time_landings(
+    model: LandingModel,
+    t_end: float,
+    *,
+    repeats: int,
+    accelerations_us: float,
+    methods: Sequence[str] = METHODS,
+) -> list[LandingTiming]:
+    """Time the paper's landing with each method; errors against DOP853 at 1e-13."""
+    q0, qd0 = paper_initial_state()
+    ends = [0.0, t_end]
+    reference = simulate(
+        model, q0, qd0, t_end, method="DOP853", rtol=1e-13, atol=1e-13, t_eval=ends
+    )
+    results = []
+    for method in methods:
+        simulate(model, q0, qd0, min(t_end, 0.01), method=method)  # warm-up
+        seconds, nfev, error = [], 0, 0.0
+        for _ in range(1 if method == "RK4" else repeats):
+            start = time.perf_counter()
+            result = simulate(model, q0, qd0, t_end, method=method)
+            seconds.append(time.perf_counter() - start)
+            nfev = result.nfev
+            error = float(np.max(np.abs(result.q[-1] - reference.q[-1])))
+        median = statistics.median(seconds)
+        results.append(
+            LandingTiming(
+                method=method,
+                t_end=t_end,
+                median_ms=median * 1e3,
+                spread_ms=_spread(seconds) * 1e3,
+                repeats=len(seconds),
+                nfev=nfev,
+                final_error=error,
+                per_evaluation_us=median / nfev * 1e6,
+                overhead_ratio=median / (nfev * accelerations_us * 1e-6),
+            )
+        )
+    return results
+
+
+def time_batch(model: LandingModel, count: int, t_end: float, seed: int = 0) -> float:
+    """Seconds for ``count`` landings (default method) from postures near Table II's.
+
+    Each landing starts from Table II's state with the three angles moved by up to ±2°
+    (seeded uniform).
+    """
+    q0, qd0 = paper_initial_state()
+    rng = np.random.default_rng(seed)
+    starts = [q0 + np.concatenate([np.deg2rad(rng.uniform(-2, 2, 3)), [0.0]]) for _ in range(count)]
+    begin = time.perf_counter()
+    for start in starts:
+        simulate(model, start, qd0, t_end)
+    return time.perf_counter() - begin
+
+
+def run(*, quick: bool = False, repeats: int | None = None) -> BenchmarkReport:
+    """Run the whole benchmark on the paper's model.
+
+    Parameters
+    ----------
+    quick
+        A smoke run: 5 repeats of 200 calls, landings of 20 ms, a batch of 3.
+    repeats
+        Override the repeats of the call timings (default 25, quick 5), >= 1.
+    """
+    model = LandingModel(Parameters.paper())
+    call_repeats = repeats if repeats is not None else (5 if quick else 25)
+    call_repeats = max(1, int(call_repeats))
+    calls = time_calls(
+        _call_functions(model),
+        number=200 if quick else 4000,
+        repeats=call_repeats,
+        warmup=50 if quick else 2000,
+    )
+    report_calls = {c.name: c for c in calls}
+    accelerations_us = report_calls["LandingModel.accelerations"].median_us
+    t_end = 0.02 if quick else 1.0
+    landings = time_landings(
+        model, t_end, repeats=1 if quick else 5, accelerations_us=accelerations_us
+    )
+    batch_size = 3 if quick else 20
+    batch_seconds = time_batch(model, batch_size, t_end)
+    default = next(r for r in landings if r.method == DEFAULT_METHOD)
+    acc_ratio = accelerations_us / report_calls["pin.aba"].median_us
+    targets = {
+        "accelerations": {
+            "ratio": acc_ratio,
+            "limit": ACCELERATIONS_TARGET,
+            "met": acc_ratio <= ACCELERATIONS_TARGET,
+            "definition": "accelerations / bare pin.aba",
+        },
+        "landing": {
+            "ratio": default.overhead_ratio,
+            "limit": LANDING_TARGET,
+            "met": default.overhead_ratio <= LANDING_TARGET,
+            "definition": f"{DEFAULT_METHOD} landing / (RHS evaluations × accelerations)",
+        },
+    }
+    return BenchmarkReport(
+        machine=machine_info(),
+        quick=quick,
+        calls=calls,
+        landings=landings,
+        batch_size=batch_size,
+        batch_seconds=batch_seconds,
+        landings_per_second=batch_size / batch_seconds,
+        targets=targets,
+    )
+
+
+def main(argv: Sequence[str] | None = None, *, prog: str = "kneelig bench") -> int:
+    """Run the benchmark from the command line: print the table, write the JSON."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog=prog, description="Time kneelig's dynamics calls.")
+    add_arguments(parser)
+    return run_from_args(parser.parse_args(argv))
+
+
+def add_arguments(parser: Any) -> None:
+    """Add the benchmark's options (``--quick``, ``--json``, ``--repeats``) to ``parser``."""
+    parser.add_argument(
+        "--quick", action="store_true", help="a smoke run (CI); numbers mean little"
+    )
+    parser.add_argument(
+        "--json",
+        default="benchmark.json",
+        help="where to write the JSON report (default: benchmark.json)",
+    )
+    parser.add_argument("--repeats", type=int, default=None, help="repeats of each call timing")
+
+
+def run_from_args(args: Any) -> int:
+    """Run with parsed ``args`` (see :func:`add_arguments`), print the table, write the JSON."""
+    report = run(quick=args.quick, repeats=args.repeats)
+    print(report.table())
+    path = Path(args.json)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(report.to_json() + "\n", encoding="utf-8")
+    print(f"wrote {path}")
+    return 0

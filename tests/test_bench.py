@@ -1,0 +1,63 @@
+"""The benchmark runs in quick mode (no timing assertions: CI machines are noisy)."""
+
+from __future__ import annotations
+
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import pytest
+
+from kneelig import benchmark
+from kneelig.cli import main
+from kneelig.simulation import DEFAULT_METHOD, METHODS
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def quick_report() -> benchmark.BenchmarkReport:
+    return benchmark.run(quick=True)
+
+
+def test_quick_report_has_every_part(quick_report) -> None:
+    names = [c.name for c in quick_report.calls]
+    for name in ("pin.crba", "pin.rnea", "pin.aba", "pin.computeCoriolisMatrix"):
+        assert name in names
+    for name in ("mass_matrix", "coriolis_matrix", "gravity_vector", "generalized_forces"):
+        assert f"LandingModel.{name}" in names
+    assert "LandingModel.accelerations" in names
+    assert all(c.median_us > 0 and c.spread_us >= 0 for c in quick_report.calls)
+    assert [r.method for r in quick_report.landings] == list(METHODS)
+    for landing in quick_report.landings:
+        assert landing.nfev > 0 and landing.median_ms > 0
+        assert landing.final_error < 1e-5  # every method lands on the reference
+    assert quick_report.batch_size == 3 and quick_report.landings_per_second > 0
+    assert set(quick_report.targets) == {"accelerations", "landing"}
+    assert DEFAULT_METHOD in quick_report.targets["landing"]["definition"]
+
+
+def test_table_and_json(quick_report) -> None:
+    table = quick_report.table()
+    assert "pin.aba" in table and "target accelerations" in table and "(default)" in table
+    data = json.loads(quick_report.to_json())
+    assert data["quick"] is True and data["machine"]["nproc"] >= 1
+    assert len(data["landings"]) == len(METHODS)
+
+
+def test_cli_bench_quick(tmp_path, capsys) -> None:
+    path = tmp_path / "out" / "bench.json"
+    assert main(["bench", "--quick", "--repeats", "2", "--json", str(path)]) == 0
+    assert "LandingModel.accelerations" in capsys.readouterr().out
+    assert json.loads(path.read_text())["calls"][0]["repeats"] == 2
+
+
+def test_benchmark_script_quick(tmp_path, monkeypatch, capsys) -> None:
+    path = tmp_path / "bench.json"
+    script = ROOT / "benchmarks" / "bench_dynamics.py"
+    monkeypatch.setattr(sys, "argv", [str(script), "--quick", "--json", str(path)])
+    with pytest.raises(SystemExit) as exit_info:
+        runpy.run_path(str(script), run_name="__main__")
+    assert exit_info.value.code == 0
+    assert path.exists() and "paper's landing" in capsys.readouterr().out

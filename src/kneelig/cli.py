@@ -108,6 +108,16 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_bench_parser(commands: Any) -> None:
+    from . import benchmark
+
+    bench = commands.add_parser(
+        "bench", help="time the dynamics calls and the landing; print a table, write JSON"
+    )
+    benchmark.add_arguments(bench)
+    bench.set_defaults(handler=benchmark.run_from_args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kneelig`` command."""
     parser = argparse.ArgumentParser(prog="kneelig", description=__doc__)
@@ -143,6 +153,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--bone-contact", action="store_true", help="add the tibiofemoral contact for x < 0"
     )
     sim.set_defaults(handler=_simulate)
+    _add_bench_parser(commands)
     return parser
 
 

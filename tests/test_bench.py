@@ -61,3 +61,19 @@ def test_benchmark_script_quick(tmp_path, monkeypatch, capsys) -> None:
         runpy.run_path(str(script), run_name="__main__")
     assert exit_info.value.code == 0
     assert path.exists() and "paper's landing" in capsys.readouterr().out
+
+
+def test_readme_benchmark_table_has_the_benchmark_rows(quick_report) -> None:
+    """The README's table is the benchmark's output: same rows, in the same order."""
+    import re
+
+    block = re.search(
+        r"<!-- benchmark:start -->\n```text\n(.*?)```", (ROOT / "README.md").read_text(), re.S
+    )
+    assert block, "README lost its benchmark block"
+
+    def labels(text: str) -> list[str]:
+        return [line.split()[0] for line in text.splitlines()[2:] if line.strip()]
+
+    expected = labels(quick_report.table())
+    assert labels(block.group(1)) == expected

@@ -370,7 +370,6 @@ class LandingViewer:
         repetitions: int = 1,
         grf_scale: float = GRF_SCALE,
         max_frames: int = 2000,
-        autoplay: bool = True,
     ) -> None:
         """Send ``result`` as a meshcat animation.
 
@@ -386,8 +385,11 @@ class LandingViewer:
             GRF arrow length [m] per body weight, > 0 (clipped at :data:`GRF_MAX_LENGTH`).
         max_frames
             Keyframes at most, >= 2; longer results are sampled evenly.
-        autoplay
-            Whether the animation starts at once.
+
+        Notes
+        -----
+        The animation starts at once: meshcat applies an animation only once it has played,
+        so a paused one would show the markers at the origin.
         """
         meshcat = require_meshcat()
         slowdown = _checks.positive("slowdown", slowdown)
@@ -416,7 +418,7 @@ class LandingViewer:
                 self._frame_grf(frame, _world(grf[i]), float(lengths[i]))
         self.show(result.q[0])
         self._load_markers()
-        self.meshcat.set_animation(animation, play=autoplay, repetitions=repetitions)
+        self.meshcat.set_animation(animation, play=True, repetitions=repetitions)
 
     def _frame_body(self, frame: Any, q: Array) -> None:
         model, data = self.model.pin_model, self._pin_data

@@ -122,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kneelig`` command."""
     parser = argparse.ArgumentParser(prog="kneelig", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
+    _add_view_parser(commands)
     sim = commands.add_parser(
         "simulate", help="simulate the paper's landing (or one from --height), write figures"
     )
@@ -155,6 +156,37 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(handler=_simulate)
     _add_bench_parser(commands)
     return parser
+
+
+def _view(args: argparse.Namespace) -> int:
+    from . import viewer
+
+    model = LandingModel(Parameters.paper())
+    result = simulate(model, *paper_initial_state(), t_end=args.t_end)
+    with viewer.LandingViewer(model, host=args.host, port=args.port) as view:
+        view.play(result, slowdown=args.slowdown, repetitions=args.repetitions)
+        if args.html:
+            print(f"wrote {view.write_html(args.html)}")
+            return 0
+        print(f"kneelig: the landing plays at {view.url} (Ctrl-C to stop the server)")
+        if args.open:
+            import webbrowser
+
+            webbrowser.open(view.url)
+        view.wait()
+    return 0
+
+
+def _add_view_parser(commands: Any) -> None:
+    view = commands.add_parser("view", help="play the paper's landing in a meshcat 3-D viewer")
+    view.add_argument("--html", default=None, help="write a self-contained page here and exit")
+    view.add_argument("--slowdown", type=float, default=1.0, help="slow-down factor (1: real time)")
+    view.add_argument("--repetitions", type=int, default=1, help="times the animation plays")
+    view.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
+    view.add_argument("--host", default="127.0.0.1", help="interface (default: loopback only)")
+    view.add_argument("--port", type=int, default=None, help="web port (default: free from 7000)")
+    view.add_argument("--open", action="store_true", help="open the page in a web browser")
+    view.set_defaults(handler=_view)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -12,6 +12,7 @@ González) on Pinocchio. Coordinates, units and signs: :mod:`kneelig.coordinates
 from .anthropometry import Segment, winter_segments
 from .contact import BoneContact
 from .errors import IntegrationError, KneeligError, ParameterError
+from .fit import FitResult, fit
 from .impact import Impact, post_impact_velocity
 from .landing import simulate_landing
 from .ligament import Ligament
@@ -21,6 +22,7 @@ from .paper import paper_initial_state
 from .parameters import Parameters
 from .result import Energies, SimulationResult
 from .simulation import METHODS, simulate
+from .sweep import sweep
 from .torques import Torques
 from .urdf import urdf_string, write_urdf
 
@@ -30,6 +32,7 @@ __all__ = [
     "METHODS",
     "BoneContact",
     "Energies",
+    "FitResult",
     "Impact",
     "IntegrationError",
     "KneeligError",
@@ -42,10 +45,12 @@ __all__ = [
     "SimulationResult",
     "Torques",
     "__version__",
+    "fit",
     "paper_initial_state",
     "post_impact_velocity",
     "simulate",
     "simulate_landing",
+    "sweep",
     "urdf_string",
     "winter_segments",
     "write_urdf",

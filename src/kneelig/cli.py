@@ -108,6 +108,93 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _numbers(text: str) -> list[float]:
+    try:
+        return [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        message = f"expected comma-separated numbers, got {text!r}"
+        raise argparse.ArgumentTypeError(message) from None
+
+
+def _setting(text: str) -> tuple[str, list[float]]:
+    key, sep, values = text.partition("=")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"expected NAME=V1,V2,..., got {text!r}")
+    return key.strip(), _numbers(values)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .sweep import sweep
+
+    grid: dict[str, list[float]] = {}
+    for key, values, degrees in (
+        ("drop_height", args.drop_height, False),
+        ("knee_flexion", args.knee_flexion, True),
+        ("trunk_angle", args.trunk_angle, True),
+        ("shank_angle", args.shank_angle, True),
+        ("mass", args.subject_mass, False),
+        ("height", args.subject_height, False),
+    ):
+        if values:
+            grid[key] = [float(np.deg2rad(v)) if degrees else v for v in values]
+    for key, values in args.set or []:
+        grid[key] = values
+    client = None
+    if args.scheduler:
+        try:
+            from dask.distributed import Client
+        except ImportError:  # pragma: no cover - depends on the installation
+            print("kneelig: --scheduler needs dask: pip install 'kneelig[dask]'", file=sys.stderr)
+            return 2
+        client = Client(args.scheduler)  # type: ignore[no-untyped-call]
+    output = Path(args.output)
+    already = 0
+    if args.resume and output.exists():
+        already = max(0, sum(1 for _ in output.open(encoding="utf-8")) - 1)
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+
+        bar = tqdm(unit="landing", desc="kneelig sweep")
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.n = done
+            bar.refresh()
+
+    try:
+        frame = sweep(
+            Parameters.paper(bone_contact=args.bone_contact),
+            grid,
+            knee=args.knee,
+            initial_velocity=args.initial_velocity,
+            t_end=args.t_end,
+            client=client,
+            processes=args.processes,
+            output=output,
+            resume=args.resume,
+            progress=progress,
+        )
+    except KeyboardInterrupt:
+        print(f"kneelig: interrupted; finished rows are in {output} (rerun with --resume)")
+        return 130
+    finally:
+        if bar is not None:
+            bar.close()
+        if client is not None:
+            client.close()  # type: ignore[no-untyped-call]
+    if args.resume:
+        print(f"resumed {already} finished landings from {output}")
+    failed = int((frame["error"] != "").sum())
+    print(f"{len(frame)} landings ({failed} failed) written to {output}")
+    columns = [c for c in grid if c in frame.columns]
+    worst = frame.sort_values("peak_ligament_strain", ascending=False).head(5)
+    print("highest peak ligament strain:")
+    print(worst[[*columns, "peak_ligament_strain", "peak_grf_bw", "recovered"]].to_string())
+    return 0
+
+
 def _add_bench_parser(commands: Any) -> None:
     from . import benchmark
 
@@ -155,6 +242,33 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sim.set_defaults(handler=_simulate)
     _add_bench_parser(commands)
+
+    sw = commands.add_parser(
+        "sweep", help="simulate a grid of landings (in parallel) and write a CSV of outcomes"
+    )
+    sw.add_argument("--drop-height", type=_numbers, help="drop heights H [m], e.g. 0.3,0.5")
+    sw.add_argument("--knee-flexion", type=_numbers, help="knee flexion θ1+θ2 at landing [deg]")
+    sw.add_argument("--trunk-angle", type=_numbers, help="trunk angle θ3 at landing [deg]")
+    sw.add_argument("--shank-angle", type=_numbers, help="shank angle θ1 at landing [deg]")
+    sw.add_argument("--subject-mass", type=_numbers, help="body mass [kg]")
+    sw.add_argument("--subject-height", type=_numbers, help="body height [m]")
+    sw.add_argument(
+        "--set",
+        type=_setting,
+        action="append",
+        metavar="NAME=V1,V2",
+        help="any parameter by dotted name, e.g. ligament.stiffness=30000,48200 (SI units)",
+    )
+    sw.add_argument("--knee", choices=KNEE_MODES, default="free", help="knee during the impact")
+    sw.add_argument("--initial-velocity", choices=IMPACT_METHODS, default="impulse")
+    sw.add_argument("--bone-contact", action="store_true", help="add the tibiofemoral contact")
+    sw.add_argument("--t-end", type=float, default=1.0, help="duration of each landing [s]")
+    sw.add_argument("--processes", type=int, default=None, help="local processes (default: all)")
+    sw.add_argument("--scheduler", default=None, help="Dask scheduler address, tcp://host:port")
+    sw.add_argument("--output", default="sweep.csv", help="CSV file of rows (default sweep.csv)")
+    sw.add_argument("--resume", action="store_true", help="skip rows already in --output")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.set_defaults(handler=_sweep)
     return parser
 
 

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 
 from .errors import ParameterError
@@ -176,6 +177,44 @@ def ground_reaction(result: SimulationResult, zoom: float = 3.0) -> Figure:
     ax_zoom.set_ylabel(f"GRF, ±{zoom:g} BW [body weights]")
     ax_zoom.set_xlabel("time [s]")
     fig.suptitle(f"Ground reaction force on the feet (1 BW = {p.total_mass * p.gravity:.0f} N)")
+    return fig
+
+
+def risk_map(
+    frame: pd.DataFrame,
+    value: str = "peak_ligament_strain",
+    x: str = "knee_flexion",
+    y: str = "trunk_angle",
+    title: str | None = None,
+) -> Figure:
+    """Heat map of a sweep's outcome ``value`` over two grid keys (angles shown in degrees).
+
+    ``frame`` is a :func:`kneelig.sweep` result with one row per (x, y) pair; failed landings
+    (NaN) are left blank. Strains are shown in percent.
+    """
+    table = frame.pivot_table(index=y, columns=x, values=value, aggfunc="mean")
+    scale = 100.0 if "strain" in value else 1.0
+    angles = {"knee_flexion", "trunk_angle", "shank_angle"}
+    xs = np.rad2deg(table.columns.to_numpy()) if x in angles else table.columns.to_numpy()
+    ys = np.rad2deg(table.index.to_numpy()) if y in angles else table.index.to_numpy()
+    fig = Figure(figsize=(7, 5), layout="constrained")
+    ax = fig.subplots()
+    mesh = ax.pcolormesh(xs, ys, scale * table.to_numpy(), shading="nearest", cmap="inferno")
+    label = value.replace("_", " ") + (" [%]" if scale == 100.0 else "")
+    fig.colorbar(mesh, ax=ax, label=label)
+    values = scale * table.to_numpy()
+    middle = np.nanmean([np.nanmin(values), np.nanmax(values)])
+    for i, yy in enumerate(ys):
+        for j, xx in enumerate(xs):
+            number = values[i, j]
+            if np.isfinite(number):
+                colour = "black" if number > middle else "white"
+                ax.text(xx, yy, f"{number:.1f}", ha="center", va="center", fontsize=8, color=colour)
+    ax.set_xticks(xs)
+    ax.set_yticks(ys)
+    ax.set_xlabel(x.replace("_", " ") + (" at landing [deg]" if x in angles else ""))
+    ax.set_ylabel(y.replace("_", " ") + (" at landing [deg]" if y in angles else ""))
+    ax.set_title(title or label)
     return fig
 
 

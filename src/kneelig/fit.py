@@ -1,0 +1,162 @@
+r"""Estimate muscle (and ligament) viscoelastic parameters from observed angle trajectories.
+
+The paper names this as future work. :func:`fit` solves the output-error problem
+
+.. math::
+
+    \min_{p} \sum_{k, i} \left(\theta_i(t_k; p) - \hat\theta_i(t_k)\right)^2
+
+over :math:`p = (k_1, k_2, k_3, c_1, c_2, c_3[, c_L])`, where :math:`\theta_i(t_k; p)` are the
+simulated segment angles (:mod:`kneelig.coordinates`) and :math:`\hat\theta_i` the observed
+ones [rad], with SciPy's ``least_squares`` (trust-region reflective) on the logarithms of the
+parameters, so that they stay positive and are scaled alike. The initial state and all other
+parameters are known.
+
+When the knee distraction x is observed too (``observed`` of shape (N, 4)), its residual
+enters weighted by ``distraction_weight`` [rad/m]: set it to the ratio of the angle noise to
+the distraction noise, σ_θ/σ_x (the default, 100 rad/m, is 0.1 rad per mm). The ligament damping
+c_L needs it: the segment angles alone barely depend on c_L (from angles with 0.2° noise, a
+test fit lands 50 % off), while x responds to it directly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import least_squares
+
+from . import _checks
+from .errors import IntegrationError, ParameterError
+from .model import LandingModel, check_state
+from .muscles import Muscles
+from .parameters import Parameters
+from .simulation import simulate
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """Estimated parameters and the quality of the fit.
+
+    Attributes
+    ----------
+    parameters
+        The base parameters with the estimates in place.
+    stiffness
+        Estimated muscle stiffness k_i [N m/rad], shape (3,).
+    damping
+        Estimated muscle damping c_i [N m s/rad], shape (3,).
+    ligament_damping
+        Estimated c_L [N s/m], or None when it was not fitted.
+    residual_rms
+        Root-mean-square (weighted) residual at the optimum [rad].
+    success, message, nfev
+        ``least_squares``'s outcome and number of function evaluations (each one simulation).
+    """
+
+    parameters: Parameters
+    stiffness: Array
+    damping: Array
+    ligament_damping: float | None
+    residual_rms: float
+    success: bool
+    message: str
+    nfev: int
+
+
+def _with(base: Parameters, values: Array, fit_ligament_damping: bool) -> Parameters:
+    parameters = dataclasses.replace(
+        base, muscles=Muscles(stiffness=values[:3], damping=values[3:6])
+    )
+    if fit_ligament_damping:
+        ligament = dataclasses.replace(base.ligament, damping=float(values[6]))
+        parameters = dataclasses.replace(parameters, ligament=ligament)
+    return parameters
+
+
+def fit(
+    t: ArrayLike,
+    observed: ArrayLike,
+    q0: ArrayLike,
+    qd0: ArrayLike,
+    parameters: Parameters,
+    *,
+    fit_ligament_damping: bool = False,
+    initial: Parameters | None = None,
+    distraction_weight: float = 100.0,
+    **simulate_options: Any,
+) -> FitResult:
+    """Fit muscle stiffness and damping (and optionally c_L) to an observed trajectory.
+
+    Parameters
+    ----------
+    t
+        Observation times [s], shape (N,), increasing, starting at or after 0.
+    observed
+        Observed θ1, θ2, θ3 [rad] at ``t``, shape (N, 3); or (N, 4) with the knee
+        distraction x [m] as the fourth column.
+    q0, qd0
+        The known initial state (paper coordinates), shape (4,) each.
+    parameters
+        Everything else that is known (segments, ligament, torques, gravity, contact).
+    fit_ligament_damping
+        Also estimate the ligament damping c_L (observe x for this; see the module).
+    initial
+        Where the search starts (default: ``parameters``' own muscle and ligament values).
+    distraction_weight
+        Weight [rad/m] of the x residuals against the angle residuals, > 0: σ_θ/σ_x.
+    **simulate_options
+        Passed to :func:`kneelig.simulate` (default ``rtol=1e-10, atol=1e-11``: the
+        finite-difference Jacobian needs accurate simulations).
+
+    Returns
+    -------
+    FitResult
+    """
+    times = np.asarray(t, dtype=float)
+    data = np.asarray(observed, dtype=float)
+    if times.ndim != 1 or times.size < 2 or np.any(np.diff(times) <= 0) or times[0] < 0:
+        raise ParameterError("t", "must be increasing times >= 0 [s], at least two")
+    if data.ndim != 2 or data.shape[0] != times.size or data.shape[1] not in (3, 4):
+        raise ParameterError("observed", f"must have shape ({times.size}, 3) or ({times.size}, 4)")
+    if not np.all(np.isfinite(data)):
+        raise ParameterError("observed", "must be finite")
+    weight = _checks.positive("distraction_weight", distraction_weight)
+    weights = np.array([1.0, 1.0, 1.0, weight])[: data.shape[1]]
+    q0, qd0 = check_state("q0", q0), check_state("qd0", qd0)
+    start = initial if initial is not None else parameters
+    x0 = np.concatenate([start.muscles.stiffness, start.muscles.damping])
+    if fit_ligament_damping:
+        x0 = np.append(x0, start.ligament.damping)
+    if np.any(x0 <= 0):
+        raise ParameterError("initial", "the starting values must all be > 0 to fit their logs")
+    options = {"rtol": 1e-10, "atol": 1e-11, **simulate_options}
+    output = times if times[0] == 0.0 else np.concatenate([[0.0], times])
+
+    def residuals(log_values: Array) -> Array:
+        candidate = _with(parameters, np.exp(log_values), fit_ligament_damping)
+        model = LandingModel(candidate)
+        try:
+            result = simulate(model, q0, qd0, t_end=float(times[-1]), t_eval=output, **options)
+        except IntegrationError:
+            return np.full(data.size, 1e3)  # a failed trial counts as a very bad fit
+        simulated = result.q[-times.size :, : data.shape[1]]
+        return np.asarray(((simulated - data) * weights).ravel())
+
+    solution = least_squares(residuals, np.log(x0), method="trf", x_scale=1.0, diff_step=1e-6)
+    values = np.exp(solution.x)
+    return FitResult(
+        parameters=_with(parameters, values, fit_ligament_damping),
+        stiffness=values[:3],
+        damping=values[3:6],
+        ligament_damping=float(values[6]) if fit_ligament_damping else None,
+        residual_rms=float(np.sqrt(np.mean(solution.fun**2))),
+        success=bool(solution.success),
+        message=str(solution.message),
+        nfev=int(solution.nfev),
+    )

@@ -1,0 +1,76 @@
+"""Parameter estimation recovers known muscle and ligament parameters from noisy angles."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import kneelig
+from kneelig.fit import fit
+from kneelig.muscles import Muscles
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    truth = kneelig.Parameters.paper(bone_contact=True)
+    model = kneelig.LandingModel(truth)
+    q0 = np.array([*np.deg2rad([30.0, 55.0, 33.0]), 0.0])
+    qd0 = kneelig.post_impact_velocity(model, q0, 0.5).qd
+    t = np.linspace(0.0, 0.8, 161)
+    result = kneelig.simulate(model, q0, qd0, t_end=0.8, t_eval=t, rtol=1e-11, atol=1e-12)
+    rng = np.random.default_rng(42)
+    noisy = result.q[:, :3] + rng.normal(0.0, np.deg2rad(0.2), size=(t.size, 3))
+    noisy_x = result.q[:, 3] + rng.normal(0.0, 0.05e-3, size=t.size)  # 0.05 mm
+    return truth, t, noisy, q0, qd0, noisy_x
+
+
+def test_recovers_muscle_parameters(synthetic) -> None:
+    truth, t, noisy, q0, qd0, _ = synthetic
+    start = dataclasses.replace(
+        truth,
+        muscles=Muscles(
+            stiffness=truth.muscles.stiffness * [1.3, 0.75, 1.2],
+            damping=truth.muscles.damping * [0.7, 1.25, 1.3],
+        ),
+    )
+    estimate = fit(t, noisy, q0, qd0, truth, initial=start)
+    assert estimate.success
+    np.testing.assert_allclose(estimate.stiffness, truth.muscles.stiffness, rtol=0.02)
+    np.testing.assert_allclose(estimate.damping, truth.muscles.damping, rtol=0.02)
+    assert estimate.residual_rms < np.deg2rad(0.25)  # close to the noise level, 0.2°
+
+
+def test_recovers_ligament_damping_from_angles_and_distraction(synthetic) -> None:
+    truth, t, noisy, q0, qd0, noisy_x = synthetic
+    start = dataclasses.replace(
+        truth,
+        muscles=Muscles(
+            stiffness=truth.muscles.stiffness * 1.15, damping=truth.muscles.damping * 0.85
+        ),
+        ligament=dataclasses.replace(truth.ligament, damping=3000.0),
+    )
+    observed = np.column_stack([noisy, noisy_x])
+    weight = np.deg2rad(0.2) / 0.05e-3  # σ_θ / σ_x [rad/m]
+    estimate = fit(
+        t,
+        observed,
+        q0,
+        qd0,
+        truth,
+        initial=start,
+        fit_ligament_damping=True,
+        distraction_weight=weight,
+    )
+    np.testing.assert_allclose(estimate.stiffness, truth.muscles.stiffness, rtol=0.02)
+    np.testing.assert_allclose(estimate.damping, truth.muscles.damping, rtol=0.02)
+    assert estimate.ligament_damping == pytest.approx(truth.ligament.damping, rel=0.02)
+
+
+def test_bad_fit_input(synthetic) -> None:
+    truth, t, noisy, q0, qd0, _ = synthetic
+    with pytest.raises(kneelig.ParameterError, match=r"^observed:"):
+        fit(t, noisy[:, :2], q0, qd0, truth)
+    with pytest.raises(kneelig.ParameterError, match=r"^t:"):
+        fit(t[::-1], noisy, q0, qd0, truth)

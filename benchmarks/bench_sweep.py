@@ -41,37 +41,41 @@ def main() -> None:
         f"{args.landings} landings, median of {args.repeats}; {os.cpu_count()} cores, "
         f"{platform.processor() or platform.machine()}, Python {platform.python_version()}"
     )
-    rows = [("serial (processes=1)", lambda: sweep(base, grid, processes=1))]
-    rows.append((f"process pool (processes={os.cpu_count()})", lambda: sweep(base, grid)))
-    cluster = client = None
-    if not args.no_dask:
-        from dask.distributed import Client, LocalCluster
+    rows = [
+        ("serial (processes=1)", lambda: sweep(base, grid, processes=1)),
+        (f"process pool (processes={os.cpu_count()})", lambda: sweep(base, grid)),
+    ]
+    print(f"{'where':40s} {'median [s]':>11s} {'landings/s':>11s} {'speed-up':>9s}")
+    serial = report(rows[0][0], timed(rows[0][1], args.repeats), args.landings, None)
+    report(rows[1][0], timed(rows[1][1], args.repeats), args.landings, serial)
+    if args.no_dask:
+        return
+    from dask.distributed import Client, LocalCluster
 
-        cluster = LocalCluster(
+    # started only now, so that its idle workers do not share the cores with the runs above
+    with (
+        LocalCluster(
             n_workers=os.cpu_count(),
             threads_per_worker=1,
             host="127.0.0.1",
             dashboard_address=None,
-        )
-        client = Client(cluster)
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         sweep(base, grid[:2], client=client)  # warm the workers
-        rows.append(
-            (
-                f"Dask LocalCluster ({os.cpu_count()} workers)",
-                lambda: sweep(base, grid, client=client),
-            )
+        label = f"Dask LocalCluster ({os.cpu_count()} workers)"
+        report(
+            label,
+            timed(lambda: sweep(base, grid, client=client), args.repeats),
+            args.landings,
+            serial,
         )
-    serial = None
-    print(f"{'where':40s} {'median [s]':>11s} {'landings/s':>11s} {'speed-up':>9s}")
-    for label, run in rows:
-        seconds = timed(run, args.repeats)
-        serial = serial or seconds
-        print(
-            f"{label:40s} {seconds:11.2f} {args.landings / seconds:11.1f} {serial / seconds:9.2f}"
-        )
-    if client is not None:
-        client.close()
-        cluster.close()
+
+
+def report(label: str, seconds: float, landings: int, serial: float | None) -> float:
+    speed_up = 1.0 if serial is None else serial / seconds
+    print(f"{label:40s} {seconds:11.2f} {landings / seconds:11.1f} {speed_up:9.2f}")
+    return seconds
 
 
 if __name__ == "__main__":

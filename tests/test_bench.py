@@ -34,7 +34,7 @@ def test_quick_report_has_every_part(quick_report) -> None:
         assert landing.nfev > 0 and landing.median_ms > 0
         assert landing.final_error < 1e-5  # every method lands on the reference
     assert quick_report.batch_size == 3 and quick_report.landings_per_second > 0
-    assert set(quick_report.targets) == {"accelerations", "landing"}
+    assert set(quick_report.targets) == {"accelerations", "landing", "landing with odeint"}
     assert DEFAULT_METHOD in quick_report.targets["landing"]["definition"]
 
 

@@ -226,16 +226,21 @@ def test_odeint_matches_solve_ivp_lsoda() -> None:
     model = paper_model()
     q0, qd0 = kneelig.paper_initial_state()
     reference = kneelig.simulate(model, q0, qd0, t_end=0.2, method="DOP853", rtol=1e-12, atol=1e-12)
-    default = kneelig.simulate(model, q0, qd0, t_end=0.2)
-    assert default.method == "odeint" and default.success and default.nfev > 0
-    np.testing.assert_allclose(default.q, reference.q, rtol=0, atol=2e-5)
+    fortran = kneelig.simulate(model, q0, qd0, t_end=0.2, method="odeint")
+    assert fortran.method == "odeint" and fortran.success and fortran.nfev > 0
+    lsoda = kneelig.simulate(model, q0, qd0, t_end=0.2)
+    assert lsoda.method == "LSODA"  # the default: kneelig integrates with solve_ivp
+    np.testing.assert_allclose(fortran.q, reference.q, rtol=0, atol=2e-5)
+    np.testing.assert_allclose(lsoda.q, reference.q, rtol=0, atol=2e-5)
 
 
 def test_odeint_output_times_after_zero() -> None:
     model = paper_model()
     q0, qd0 = kneelig.paper_initial_state()
-    result = kneelig.simulate(model, q0, qd0, t_end=0.1, t_eval=[0.05, 0.1])
-    full = kneelig.simulate(model, q0, qd0, t_end=0.1, t_eval=np.linspace(0.0, 0.1, 3))
+    result = kneelig.simulate(model, q0, qd0, t_end=0.1, t_eval=[0.05, 0.1], method="odeint")
+    full = kneelig.simulate(
+        model, q0, qd0, t_end=0.1, t_eval=np.linspace(0.0, 0.1, 3), method="odeint"
+    )
     assert result.t.tolist() == [0.05, 0.1]
     np.testing.assert_allclose(result.q, full.q[1:], rtol=0, atol=1e-7)
 
@@ -257,5 +262,5 @@ def test_odeint_excess_work_raises(monkeypatch) -> None:
     monkeypatch.setattr(kneelig.simulation, "ODEINT_MAX_STEPS", 20)
     q0, qd0 = kneelig.paper_initial_state()
     with pytest.raises(kneelig.IntegrationError, match="odeint: Excess work") as info:
-        kneelig.simulate(paper_model(), q0, qd0, t_end=0.2, t_eval=[0.0, 0.2])
+        kneelig.simulate(paper_model(), q0, qd0, t_end=0.2, t_eval=[0.0, 0.2], method="odeint")
     assert 0.0 < info.value.t_failed < 0.2

@@ -101,7 +101,7 @@ def test_resume_skips_finished_rows(base, serial, tmp_path) -> None:
     cases = expand_grid(GRID)
     sweep(base, cases[:3], processes=1, output=output, **FAST)
     # mark the finished rows, so that a recomputation would show
-    text = output.read_text().replace("Integration successful.", "from the first run")
+    text = output.read_text().replace(serial.message[0], "from the first run")
     output.write_text(text)
     calls = []
     resumed = sweep(

@@ -15,7 +15,8 @@ interquartile range, q75 - q25):
 4. landings per second for a batch of landings from seeded postures near Table II's.
 
 The calls of parts 1 and 2 are timed interleaved (one repeat of each in turn), so that the
-ratios of one run share the machine's state. Two targets are checked as ratios:
+ratios of one run share the machine's state. Two targets are checked as ratios (the second also
+for ``"odeint"``, which is not the default):
 
 .. math::
 
@@ -327,6 +328,13 @@ def run(*, quick: bool = False, repeats: int | None = None) -> BenchmarkReport:
             "met": default.overhead_ratio <= LANDING_TARGET,
             "definition": f"{DEFAULT_METHOD} landing / (RHS evaluations × accelerations)",
         },
+    }
+    fortran = next(r for r in landings if r.method == "odeint")
+    targets["landing with odeint"] = {
+        "ratio": fortran.overhead_ratio,
+        "limit": LANDING_TARGET,
+        "met": fortran.overhead_ratio <= LANDING_TARGET,
+        "definition": "odeint landing / (RHS evaluations × accelerations); not the default",
     }
     return BenchmarkReport(
         machine=machine_info(),

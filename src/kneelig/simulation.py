@@ -6,19 +6,20 @@ coordinates and velocities, plus two quadratures for an exact energy account,
 :math:`W_{diss} = \int \sum P_{diss}\,dt` (work dissipated by the dampers [J]). Along any exact
 solution :math:`T + V - W_{in} + W_{diss}` is constant (:mod:`kneelig.forces`).
 
-Default method: ``"odeint"`` at ``rtol = 1e-8``, ``atol = 1e-9``: ODEPACK's LSODA, the same
-algorithm as ``solve_ivp``'s ``"LSODA"``, driven by :func:`scipy.integrate.odeint`, whose
-stepping loop runs in Fortran. The paper's landing is mildly stiff (the ligament's
-toe-to-linear spring and its 4000 N s/m damper act on ~60 kg in a few milliseconds, then the
-slow muscle-driven recovery follows); LSODA switches between a non-stiff Adams and a stiff BDF
-formula as the solution asks. Measured on the paper's 1-s landing at rtol 1e-8
-(``kneelig bench``, ``benchmarks/bench_dynamics.py``): among the ``solve_ivp`` methods LSODA
-needs the fewest right-hand-side evaluations (about 2 700, against 5 500 for DOP853, 6 000 for
-RK45, 3 600 for BDF and 10 500 for Radau) and the least time, but ``solve_ivp`` steps it from
-Python, at about 5 µs of driver overhead per evaluation, more than the evaluation itself
-(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 2.7 ×
-its evaluations. ``"odeint"`` takes about as many evaluations (about 2 660) at about 1.2 ×,
-to the same accuracy. ``"LSODA"`` and the other ``solve_ivp`` methods remain available.
+Default method: ``"LSODA"`` (``solve_ivp``) at ``rtol = 1e-8``, ``atol = 1e-9``. The paper's
+landing is mildly stiff (the ligament's toe-to-linear spring and its 4000 N s/m damper act on
+~60 kg in a few milliseconds, then the slow muscle-driven recovery follows); LSODA switches
+between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured on the paper's
+1-s landing at rtol 1e-8 (``kneelig bench``, ``benchmarks/bench_dynamics.py``): among the
+``solve_ivp`` methods LSODA needs the fewest right-hand-side evaluations (about 2 700, against
+5 500 for DOP853, 6 000 for RK45, 3 600 for BDF and 10 500 for Radau) and the least time.
+``solve_ivp`` steps it from Python, though, at about 5 µs of driver overhead per evaluation
+(half of it building the interpolant for the output times), more than the evaluation itself
+(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 2.6 ×
+its evaluations. ``"odeint"`` runs the same ODEPACK LSODA through
+:func:`scipy.integrate.odeint`, whose stepping loop is Fortran: about as many evaluations, the
+same accuracy, about 1.2 ×. It is offered as an option, not the default, because kneelig's
+design integrates with ``solve_ivp``.
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ METHODS = (*SOLVE_IVP_METHODS, "odeint", "RK4")
 """All methods: the solve_ivp ones, ODEPACK's LSODA through ``odeint``, and the paper's
 fixed-step classic Runge-Kutta."""
 
-DEFAULT_METHOD = "odeint"
+DEFAULT_METHOD = "LSODA"
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-9
 DEFAULT_OUTPUT_STEP = 1e-3
@@ -204,9 +205,9 @@ def simulate(
     t_end
         Final time [s], > 0.
     method
-        One of :data:`METHODS`: a ``solve_ivp`` method, ``"odeint"`` (the default, ODEPACK's
-        LSODA with its Fortran driver) or ``"RK4"`` for the paper's fixed-step classic
-        Runge-Kutta.
+        One of :data:`METHODS`: a ``solve_ivp`` method (default ``"LSODA"``), ``"odeint"``
+        (the same ODEPACK LSODA with its Fortran driver, about twice as fast here) or ``"RK4"``
+        for the paper's fixed-step classic Runge-Kutta.
     rtol, atol
         Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.
     t_eval

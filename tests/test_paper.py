@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -64,17 +62,3 @@ def test_cli_simulate(tmp_path, capsys) -> None:
 def test_cli_reports_bad_input(capsys) -> None:
     assert main(["simulate", "--t-end", "-1"]) == 2
     assert "t_end: must be > 0" in capsys.readouterr().err
-
-
-def test_example_script_runs_headless(tmp_path) -> None:
-    completed = subprocess.run(
-        [sys.executable, str(ROOT / "examples" / "paper_landing.py"), "--output", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={"MPLBACKEND": "Agg", "PATH": ""},
-    )
-    assert completed.returncode == 0, completed.stderr
-    assert "posture recovered" in completed.stdout
-    assert (tmp_path / "fig2_coordinates.png").stat().st_size > 10_000
-    assert (tmp_path / "fig3_stick_figures.png").stat().st_size > 10_000

@@ -206,28 +206,3 @@ def test_dask_worker_killed_mid_sweep(cluster, base) -> None:
     assert not thread.is_alive()
     assert 1 <= at_kill < 20, "the worker must die while landings are still running"
     pd.testing.assert_frame_equal(outcome["frame"], reference)
-
-
-def test_injury_map_example_runs_headless(tmp_path) -> None:
-    script = os.path.join(os.path.dirname(__file__), "..", "examples", "injury_map.py")
-    completed = subprocess.run(
-        [
-            sys.executable,
-            script,
-            "--output",
-            str(tmp_path),
-            "--heights",
-            "0.5",
-            "--knee",
-            "40,85",
-            "--trunk",
-            "10,33",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "MPLBACKEND": "Agg"},
-    )
-    assert completed.returncode == 0, completed.stderr
-    assert "4 landings, 0 failed" in completed.stdout
-    assert (tmp_path / "injury_map_h050.png").stat().st_size > 10_000

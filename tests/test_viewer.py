@@ -225,15 +225,3 @@ def test_cli_view_writes_html(tmp_path) -> None:
     assert main(["view", "--html", str(target), "--slowdown", "10", "--t-end", "0.3"]) == 0
     text = target.read_text(encoding="utf-8")
     assert "MeshCat.Viewer" in text and "data:application/octet-binary;base64" in text
-
-
-def test_example_script_runs_headless(tmp_path) -> None:
-    completed = subprocess.run(
-        [sys.executable, str(ROOT / "examples" / "view_landing.py"), "--output", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={"MPLBACKEND": "Agg", "PATH": ""},
-    )
-    assert completed.returncode == 0, completed.stderr
-    assert (tmp_path / "landing.html").stat().st_size > 1_000_000

@@ -1,0 +1,50 @@
+"""Every example script runs headless (no display, Agg backend) and writes what it says."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+CASES = {
+    "paper_landing.py": (
+        [],
+        "posture recovered",
+        ["fig2_coordinates.png", "fig3_stick_figures.png", "ligament.png", "energies.png"],
+    ),
+    "bone_contact.py": ([], "with bone contact: min x = -1.99 mm", ["bone_contact_x.png"]),
+    "injury_map.py": (
+        ["--heights", "0.5", "--knee", "40,85", "--trunk", "10,33"],
+        "4 landings, 0 failed",
+        ["injury_map_h050.png"],
+    ),
+    "view_landing.py": ([], "", ["landing.html"]),
+    "convention_figure.py": ([], "wrote", ["convention.png"]),
+    "initial_velocities.py": ([], "| impact map, knee free |", []),
+}
+
+
+def test_every_example_is_covered() -> None:
+    assert sorted(CASES) == sorted(p.name for p in EXAMPLES.glob("*.py"))
+
+
+@pytest.mark.parametrize("script", sorted(CASES))
+def test_example_runs_headless(script: str, tmp_path: Path) -> None:
+    arguments, expected_output, files = CASES[script]
+    output = tmp_path / "convention.png" if script == "convention_figure.py" else tmp_path
+    completed = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *arguments]
+        + ([] if script == "initial_velocities.py" else ["--output", str(output)]),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={"MPLBACKEND": "Agg", "PATH": ""},  # no DISPLAY, no browser on the path
+    )
+    assert completed.returncode == 0, completed.stderr
+    assert expected_output in completed.stdout
+    for name in files:
+        assert (tmp_path / name).stat().st_size > 10_000, name

@@ -225,3 +225,11 @@ def test_cli_view_writes_html(tmp_path) -> None:
     assert main(["view", "--html", str(target), "--slowdown", "10", "--t-end", "0.3"]) == 0
     text = target.read_text(encoding="utf-8")
     assert "MeshCat.Viewer" in text and "data:application/octet-binary;base64" in text
+
+
+def test_cli_view_landing_from_height(tmp_path, capsys) -> None:
+    target = tmp_path / "h050.html"
+    argv = ["view", "--html", str(target), "--t-end", "0.2", "--height", "0.5", "--bone-contact"]
+    assert main(argv) == 0
+    assert "landing from H = 0.5 m" in capsys.readouterr().out
+    assert "MeshCat.Viewer" in target.read_text(encoding="utf-8")

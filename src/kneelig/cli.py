@@ -1,4 +1,9 @@
-"""The ``kneelig`` command line: ``kneelig simulate`` runs the paper's landing."""
+"""The ``kneelig`` command line.
+
+``kneelig simulate`` runs the paper's landing (or one from ``--height``) and writes figures;
+``kneelig view`` plays it in meshcat; ``kneelig sweep`` runs a grid of landings; ``kneelig
+bench`` times the dynamics.
+"""
 
 from __future__ import annotations
 
@@ -21,41 +26,36 @@ from .result import SimulationResult
 from .simulation import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, METHODS, simulate
 
 
-def run_landing(
-    output: Path,
+def simulate_cli_landing(
     *,
     height: float | None = None,
     posture_deg: Sequence[float] = PAPER_POSTURE_DEG,
     knee: str = "free",
     initial_velocity: str = "impulse",
     bone_contact: bool = False,
-    method: str = DEFAULT_METHOD,
-    rtol: float = DEFAULT_RTOL,
-    atol: float = DEFAULT_ATOL,
-    t_end: float = 1.0,
-) -> tuple[SimulationResult, list[Path]]:
-    """Simulate a landing and write its figures into ``output``.
+    **simulate_options: Any,
+) -> SimulationResult:
+    """The landing that ``kneelig simulate`` and ``kneelig view`` show.
 
     With ``height=None`` it is the paper's: Table I with Table II's initial state. With a drop
     height [m], the initial velocities come from :func:`kneelig.post_impact_velocity` for the
     posture ``posture_deg`` (θ1, θ2, θ3 in degrees).
     """
     model = LandingModel(Parameters.paper(bone_contact=bone_contact))
-    options: dict[str, Any] = {"t_end": t_end, "method": method, "rtol": rtol, "atol": atol}
     if height is None:
-        q0, qd0 = paper_initial_state()
-        result = simulate(model, q0, qd0, **options)
-    else:
-        if len(posture_deg) != 3:
-            raise ParameterError("posture", f"must be 3 angles in degrees, got {posture_deg}")
-        result = simulate_landing(
-            model,
-            height,
-            np.deg2rad(np.asarray(posture_deg, dtype=float)),
-            knee=knee,
-            initial_velocity=initial_velocity,
-            **options,
-        )
+        return simulate(model, *paper_initial_state(), **simulate_options)
+    if len(posture_deg) != 3:
+        raise ParameterError("posture", f"must be 3 angles in degrees, got {list(posture_deg)}")
+    posture = np.deg2rad(np.asarray(posture_deg, dtype=float))
+    return simulate_landing(
+        model, height, posture, knee=knee, initial_velocity=initial_velocity, **simulate_options
+    )
+
+
+def run_landing(output: Path, **options: Any) -> tuple[SimulationResult, list[Path]]:
+    """Simulate :func:`simulate_cli_landing` (same options) and write its figures to ``output``."""
+    result = simulate_cli_landing(**options)
+    t_end = float(result.t[-1])
     figures = [
         plot.save(plot.coordinates(result), output / "fig2_coordinates.png"),
         plot.save(
@@ -68,40 +68,34 @@ def run_landing(
     return result, figures
 
 
-def _posture(text: str) -> list[float]:
-    try:
-        return [float(part) for part in text.split(",")]
-    except ValueError:
-        message = f"expected three comma-separated degrees, got {text!r}"
-        raise argparse.ArgumentTypeError(message) from None
+def _landing_options(args: argparse.Namespace) -> dict[str, Any]:
+    return {
+        "height": args.height,
+        "posture_deg": args.posture,
+        "knee": args.knee,
+        "initial_velocity": args.initial_velocity,
+        "bone_contact": args.bone_contact,
+        "t_end": args.t_end,
+    }
+
+
+def _describe(args: argparse.Namespace) -> str:
+    """One line saying which landing the command simulates."""
+    if args.height is None:
+        contact = ", with bone contact" if args.bone_contact else ""
+        return f"the paper's landing (Table I parameters, Table II initial state{contact})"
+    posture = ", ".join(f"{a:g}°" for a in args.posture)
+    return (
+        f"landing from H = {args.height:g} m in posture ({posture}), knee {args.knee} at "
+        f"impact, initial velocities by the {args.initial_velocity} method, "
+        f"{'with' if args.bone_contact else 'without'} bone contact"
+    )
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    result, figures = run_landing(
-        Path(args.output),
-        height=args.height,
-        posture_deg=args.posture,
-        knee=args.knee,
-        initial_velocity=args.initial_velocity,
-        bone_contact=args.bone_contact,
-        method=args.method,
-        rtol=args.rtol,
-        atol=args.atol,
-        t_end=args.t_end,
-    )
-    contact = "with" if args.bone_contact else "without"
-    if args.height is None:
-        print(
-            "kneelig: the paper's landing (Table I parameters, Table II initial state"
-            + (", with bone contact)" if args.bone_contact else ")")
-        )
-    else:
-        posture = ", ".join(f"{a:g}°" for a in args.posture)
-        print(
-            f"kneelig: landing from H = {args.height:g} m in posture ({posture}), knee "
-            f"{args.knee} at impact, initial velocities by the {args.initial_velocity} method, "
-            f"{contact} bone contact"
-        )
+    options = {"method": args.method, "rtol": args.rtol, "atol": args.atol}
+    result, figures = run_landing(Path(args.output), **_landing_options(args), **options)
+    print(f"kneelig: {_describe(args)}")
     print(result.summary())
     for path in figures:
         print(f"wrote {path}")
@@ -205,6 +199,35 @@ def _add_bench_parser(commands: Any) -> None:
     bench.set_defaults(handler=benchmark.run_from_args)
 
 
+def _add_impact_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--knee", choices=KNEE_MODES, default="free", help="knee during impact")
+    parser.add_argument(
+        "--initial-velocity",
+        choices=IMPACT_METHODS,
+        default="impulse",
+        help="impulse: the impact map; paper: the paper's equivalent-body method",
+    )
+    parser.add_argument(
+        "--bone-contact", action="store_true", help="add the tibiofemoral contact for x < 0"
+    )
+
+
+def _add_landing_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--height",
+        type=float,
+        default=None,
+        help="drop height H [m]: initial velocities from the impact map (default: Table II)",
+    )
+    parser.add_argument(
+        "--posture",
+        type=_numbers,
+        default=list(PAPER_POSTURE_DEG),
+        help="θ1,θ2,θ3 at landing in degrees (default 30,55,33; with --height)",
+    )
+    _add_impact_arguments(parser)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kneelig`` command."""
     parser = argparse.ArgumentParser(prog="kneelig", description=__doc__)
@@ -218,28 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--rtol", type=float, default=DEFAULT_RTOL)
     sim.add_argument("--atol", type=float, default=DEFAULT_ATOL)
     sim.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
-    sim.add_argument(
-        "--height",
-        type=float,
-        default=None,
-        help="drop height H [m]: initial velocities from the impact map (default: Table II)",
-    )
-    sim.add_argument(
-        "--posture",
-        type=_posture,
-        default=list(PAPER_POSTURE_DEG),
-        help="θ1,θ2,θ3 at landing in degrees (default 30,55,33; with --height)",
-    )
-    sim.add_argument("--knee", choices=KNEE_MODES, default="free", help="knee during the impact")
-    sim.add_argument(
-        "--initial-velocity",
-        choices=IMPACT_METHODS,
-        default="impulse",
-        help="impulse: the impact map; paper: the paper's equivalent-body method",
-    )
-    sim.add_argument(
-        "--bone-contact", action="store_true", help="add the tibiofemoral contact for x < 0"
-    )
+    _add_landing_arguments(sim)
     sim.set_defaults(handler=_simulate)
     _add_bench_parser(commands)
 
@@ -259,9 +261,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME=V1,V2",
         help="any parameter by dotted name, e.g. ligament.stiffness=30000,48200 (SI units)",
     )
-    sw.add_argument("--knee", choices=KNEE_MODES, default="free", help="knee during the impact")
-    sw.add_argument("--initial-velocity", choices=IMPACT_METHODS, default="impulse")
-    sw.add_argument("--bone-contact", action="store_true", help="add the tibiofemoral contact")
+    _add_impact_arguments(sw)
     sw.add_argument("--t-end", type=float, default=1.0, help="duration of each landing [s]")
     sw.add_argument("--processes", type=int, default=None, help="local processes (default: all)")
     sw.add_argument("--scheduler", default=None, help="Dask scheduler address, tcp://host:port")
@@ -275,9 +275,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _view(args: argparse.Namespace) -> int:
     from . import viewer
 
-    model = LandingModel(Parameters.paper())
-    result = simulate(model, *paper_initial_state(), t_end=args.t_end)
-    with viewer.LandingViewer(model, host=args.host, port=args.port) as view:
+    result = simulate_cli_landing(**_landing_options(args))
+    print(f"kneelig: {_describe(args)}")
+    with viewer.LandingViewer(result.model, host=args.host, port=args.port) as view:
         view.play(result, slowdown=args.slowdown, repetitions=args.repetitions)
         if args.html:
             print(f"wrote {view.write_html(args.html)}")
@@ -292,11 +292,14 @@ def _view(args: argparse.Namespace) -> int:
 
 
 def _add_view_parser(commands: Any) -> None:
-    view = commands.add_parser("view", help="play the paper's landing in a meshcat 3-D viewer")
+    view = commands.add_parser(
+        "view", help="play the paper's landing (or one from --height) in a meshcat 3-D viewer"
+    )
     view.add_argument("--html", default=None, help="write a self-contained page here and exit")
     view.add_argument("--slowdown", type=float, default=1.0, help="slow-down factor (1: real time)")
     view.add_argument("--repetitions", type=int, default=1, help="times the animation plays")
     view.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
+    _add_landing_arguments(view)
     view.add_argument("--host", default="127.0.0.1", help="interface (default: loopback only)")
     view.add_argument("--port", type=int, default=None, help="web port (default: free from 7000)")
     view.add_argument("--open", action="store_true", help="open the page in a web browser")

@@ -90,12 +90,27 @@ def test_elements_are_all_included(model) -> None:
     )
 
 
-def test_contact_and_extras_go_generic() -> None:
-    assert [type(e).__name__ for e in contact_model().fast_dynamics.generic_elements] == [
-        "BoneContact"
-    ]
+def test_contact_is_specialised_and_extras_go_generic() -> None:
+    fast = contact_model().fast_dynamics
+    assert fast.generic_elements == ()
+    assert [type(e).__name__ for e in fast.specialised_elements][-1] == "BoneContact"
     generic = extra_element_model().fast_dynamics.generic_elements
     assert [type(e) for e in generic] == [SpringOnX, StifferMuscles]
+
+
+def test_contact_branches() -> None:
+    """Penetration with the damper pushing, resisting, and clamped at zero (no adhesion)."""
+    model = contact_model()
+    y = np.zeros(10)
+    for x in (-3e-3, -1e-4, 0.0, 1e-3):
+        for v in (-2.0, -0.1, 0.0, 0.4, 5.0):  # v = ẋ; ẋ = 5 m/s clamps the force at δ > 0
+            q = np.array([0.3, 0.4, 0.2, x])
+            qd = np.array([1.0, -2.0, 0.5, v])
+            expected = model._readable_accelerations(0.01, q, qd)
+            assert_close(model.accelerations(0.01, q, qd), expected)
+            y[:4], y[4:8] = q, qd
+            readable = state_derivative(model, fast=False)(0.01, y)
+            assert_close(model.fast_dynamics.state_derivative(0.01, y), readable)
 
 
 @pytest.mark.parametrize(("t", "q", "qd"), random_states(40, seed=2026))

@@ -5,8 +5,9 @@ r"""A lean evaluation of the equations of motion for the integrator's inner loop
 call ABA, map back), with the work rearranged so that one evaluation costs little more than
 one bare ``pinocchio.aba`` call:
 
-- the muscles, the ligament and the torques (:class:`~kneelig.muscles.Muscles`,
-  :class:`~kneelig.ligament.Ligament`, :class:`~kneelig.torques.Torques`) are evaluated on
+- the muscles, the ligament, the torques and the bone contact
+  (:class:`~kneelig.muscles.Muscles`, :class:`~kneelig.ligament.Ligament`,
+  :class:`~kneelig.torques.Torques`, :class:`~kneelig.contact.BoneContact`) are evaluated on
   Python floats, without building their (4,) force arrays;
 - the coordinate map is folded into the generalized forces: with
   :math:`q_{pin} = T q` (:mod:`kneelig.coordinates`),
@@ -25,8 +26,8 @@ one bare ``pinocchio.aba`` call:
   buffers;
 - one Pinocchio call (``aba``) per evaluation, on the model's own ``pin_model``/``pin_data``.
 
-Any other force element (a subclass of the three, a second instance of one of them, the
-bone contact, ...) is summed through its generic interface
+Any other force element (a subclass of the four, a second instance of one of them, ...) is
+summed through its generic interface
 (:meth:`~kneelig.forces.ForceElement.generalized_force` and its powers), so the fast path
 always includes every element of the model. ``tests/test_fast_path.py`` checks it equal to
 the readable path to 1e-12 (relative).
@@ -42,6 +43,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from .contact import BoneContact
 from .coordinates import T
 from .errors import ParameterError
 from .forces import ForceElement
@@ -74,7 +76,8 @@ class FastDynamics:
 
     Notes
     -----
-    The first :class:`Muscles`, :class:`Ligament` and :class:`Torques` (exact types) among
+    The first :class:`Muscles`, :class:`Ligament`, :class:`Torques` and :class:`BoneContact`
+    (exact types) among
     ``model.force_elements`` are specialised; all other elements go through the generic
     interface, which allocates as they do. No input is checked: the callers
     (:meth:`LandingModel.accelerations`, :func:`kneelig.simulation.state_derivative`) do that.
@@ -82,7 +85,7 @@ class FastDynamics:
 
     def __init__(self, model: LandingModel) -> None:
         self.elements: tuple[ForceElement, ...] = model.force_elements
-        muscles = ligament = torques = None
+        muscles = ligament = torques = contact = None
         generic: list[ForceElement] = []
         for element in self.elements:
             if type(element) is Muscles and muscles is None:
@@ -91,12 +94,14 @@ class FastDynamics:
                 ligament = element
             elif type(element) is Torques and torques is None:
                 torques = element
+            elif type(element) is BoneContact and contact is None:
+                contact = element
             else:
                 generic.append(element)
         self.generic_elements: tuple[ForceElement, ...] = tuple(generic)
         """The elements summed through their generic interface."""
         self.specialised_elements: tuple[ForceElement, ...] = tuple(
-            e for e in (muscles, ligament, torques) if e is not None
+            e for e in (muscles, ligament, torques, contact) if e is not None
         )
         """The elements evaluated inline (their absence is a zero force)."""
 
@@ -113,6 +118,12 @@ class FastDynamics:
         e_l = float(ligament.strain_level) if ligament is not None else 1.0  # e_l [1]
         rest_length = float(ligament.rest_length) if ligament is not None else 1.0  # L0 [m]
         self._ligament: tuple[float, ...] = (rest_length, 2.0 * e_l, k_lig, 4.0 * e_l, e_l)
+        # Hunt-Crossley F_c = max(0, k_c δ^n (1 + 3/2 α δ̇)) for δ = -x > 0 (kneelig.contact)
+        self._contact: tuple[float, float, float] | None = (
+            None
+            if contact is None
+            else (float(contact.stiffness), float(contact.exponent), 1.5 * float(contact.damping))
+        )
 
         self._pin_aba = pin.aba
         self._pin_model = model.pin_model
@@ -156,6 +167,9 @@ class FastDynamics:
             f4 = -(k_lig * (e * e) / four_e_l + c_lig * v)  # toe region
         else:
             f4 = -(k_lig * (e - e_l) + c_lig * v)  # linear region
+        if self._contact is not None and x < 0.0:
+            k_c, n_c, hc = self._contact
+            f4 += max(0.0, k_c * (-x) ** n_c * (1.0 - hc * v))  # +F_c [N]
         for element in self.generic_elements:
             g1, g2, g3, g4 = np.asarray(element.generalized_force(t, q, qd), dtype=float).tolist()
             f1, f2, f3, f4 = f1 + g1, f2 + g2, f3 + g3, f4 + g4
@@ -192,9 +206,10 @@ class FastDynamics:
             \dot y = [\dot q,\ \ddot q,\ \textstyle\sum P_{in},\ \sum P_{diss}]
 
         with :math:`P_{in} = e^{bt}\,\tau_0 \cdot \dot\theta` [W] and
-        :math:`P_{diss} = \sum_i c_i \dot\theta_i^2 + c_L \dot x^2` [W] for the specialised
-        elements, plus the generic elements' ``input_power`` and ``dissipated_power``. The
-        accelerations are those of :meth:`accelerations` (the same lines, inlined).
+        :math:`P_{diss} = \sum_i c_i \dot\theta_i^2 + c_L \dot x^2 + (F_c - k_c\delta^n)\dot\delta`
+        [W] for the specialised elements, plus the generic elements' ``input_power`` and
+        ``dissipated_power``. The accelerations are those of :meth:`accelerations` (the same
+        lines, inlined).
 
         Parameters
         ----------
@@ -219,6 +234,12 @@ class FastDynamics:
             f4 = -(k_lig * (e - e_l) + c_lig * v)
         p_in = decay * (p1 * w1 + p2 * w2 + p3 * w3)  # τ · θ̇ [W]
         p_diss = c1 * w1**2 + c2 * w2**2 + c3 * w3**2 + c_lig * v**2  # [W]
+        if self._contact is not None and x < 0.0:
+            k_c, n_c, hc = self._contact
+            elastic = k_c * (-x) ** n_c  # k_c δ^n [N]
+            contact_force = max(0.0, elastic * (1.0 - hc * v))  # F_c [N], δ̇ = -ẋ
+            f4 += contact_force
+            p_diss -= (contact_force - elastic) * v  # (F_c - k_c δ^n) δ̇ [W]
         if self.generic_elements:
             q, qd = y[:4], y[4:8]
             for element in self.generic_elements:

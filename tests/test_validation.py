@@ -97,3 +97,12 @@ def test_simulate_arguments(paper_model, kwargs, name) -> None:
 def test_model_needs_parameters() -> None:
     with pytest.raises(ValueError, match=r"^parameters:"):
         kneelig.LandingModel({"mass": 70})  # type: ignore[arg-type]
+
+
+def test_com_accelerations_shapes(paper_model) -> None:
+    good = np.zeros((3, 4))
+    assert paper_model.com_accelerations(good, good, good).shape == (3, 2)
+    with pytest.raises(ValueError, match=r"^qdd:"):
+        paper_model.com_accelerations(good, good, np.zeros((3, 3)))
+    with pytest.raises(ValueError, match=r"^q:"):
+        paper_model.com_accelerations(np.full((3, 4), np.nan), good, good)

@@ -203,9 +203,21 @@ class LandingModel:
     def com_acceleration(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
         """Whole-body COM acceleration (Ẍ, Ÿ) [m/s²] for given q, qd and q̈, shape (2,)."""
         q, qd, qdd = check_state("q", q), check_state("qd", qd), check_state("qdd", qdd)
-        pin.centerOfMass(self.pin_model, self.pin_data, T @ q, T @ qd, T @ qdd)
-        acom = self.pin_data.acom[0]
-        return np.array([acom[0], acom[2]])
+        return np.asarray(self.com_accelerations(q[None], qd[None], qdd[None])[0])
+
+    def com_accelerations(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """COM accelerations (Ẍ, Ÿ) [m/s²] along a trajectory: inputs (N, 4), result (N, 2)."""
+        arrays = [np.asarray(a, dtype=float) for a in (q, qd, qdd)]
+        for name, array in zip(("q", "qd", "qdd"), arrays, strict=True):
+            if array.ndim != 2 or array.shape[1] != 4 or not np.all(np.isfinite(array)):
+                raise ParameterError(name, f"must be finite, of shape (N, 4); got {array.shape}")
+        q_pin, v_pin, a_pin = (np.ascontiguousarray(a @ T.T) for a in arrays)
+        result = np.empty((q_pin.shape[0], 2))
+        for i in range(q_pin.shape[0]):
+            pin.centerOfMass(self.pin_model, self.pin_data, q_pin[i], v_pin[i], a_pin[i])
+            acom = self.pin_data.acom[0]
+            result[i, 0], result[i, 1] = acom[0], acom[2]
+        return result
 
     @property
     def total_mass(self) -> float:

@@ -101,9 +101,10 @@ class SimulationResult:
 
     def accelerations(self) -> Array:
         """q̈ at each output time [rad/s², rad/s², rad/s², m/s²], shape (N, 4)."""
+        model = self.model  # the states came from the integrator: finite, no checks needed
         return np.array(
             [
-                self.model.accelerations(t, q, qd)
+                model._accelerations(t, q, qd)
                 for t, q, qd in zip(self.t, self.q, self.qd, strict=True)
             ]
         )
@@ -115,13 +116,7 @@ class SimulationResult:
         :math:`F = m_{total} (\ddot r_{COM} - g)` with :math:`g = (0, -g)`, and the COM
         acceleration from Pinocchio at each sample. Divide by ``m_total g`` for body weights.
         """
-        qdd = self.accelerations()
-        acom = np.array(
-            [
-                self.model.com_acceleration(q, qd, a)
-                for q, qd, a in zip(self.q, self.qd, qdd, strict=True)
-            ]
-        )
+        acom = self.model.com_accelerations(self.q, self.qd, self.accelerations())
         gravity = np.array([0.0, -self.model.parameters.gravity])
         return np.asarray(self.model.total_mass * (acom - gravity))
 

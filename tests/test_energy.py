@@ -34,3 +34,29 @@ def test_energy_conserved_without_dampers_and_torques() -> None:
     assert np.all(e.dissipated == 0.0) and np.all(e.torque_work == 0.0)
     mechanical = e.kinetic + e.gravitational + e.muscle_elastic + e.ligament_elastic
     assert np.max(np.abs(mechanical - mechanical[0])) <= 1e-9 * np.max(np.abs(e.kinetic))
+
+
+class SpringOnTrunk(kneelig.forces.ForceElement):
+    """An element the result does not know by type: a spring and damper on θ3."""
+
+    def generalized_force(self, t, q, qd):
+        return np.array([0.0, 0.0, -500.0 * q[2] - 20.0 * qd[2], 0.0])
+
+    def potential_energy(self, q):
+        return 250.0 * np.asarray(q)[..., 2] ** 2
+
+    def dissipated_power(self, q, qd):
+        return 20.0 * np.asarray(qd)[..., 2] ** 2
+
+
+def test_energy_account_follows_the_model_elements() -> None:
+    """The account sums model.force_elements, whatever they are, not the parameters'."""
+    model = kneelig.LandingModel(kneelig.Parameters.paper())
+    p = model.parameters
+    model.force_elements = (p.ligament, p.torques, SpringOnTrunk())  # no muscles
+    q0, qd0 = kneelig.paper_initial_state()
+    result = kneelig.simulate(model, q0, qd0, t_end=0.3, rtol=1e-10, atol=1e-11)
+    e = result.energies
+    assert np.all(e.muscle_elastic == 0.0) and np.max(e.other_elastic) > 0.0
+    scale = np.max(np.abs(e.kinetic)) + np.max(np.abs(e.torque_work))
+    assert np.max(np.abs(e.total - e.total[0])) <= 1e-6 * scale

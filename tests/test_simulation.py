@@ -31,24 +31,38 @@ def test_rk4_converges_at_fourth_order(paper_model, short_reference) -> None:
     q0, qd0 = kneelig.paper_initial_state()
     errors = []
     for step in (4e-5, 2e-5):
-        result = kneelig.simulate(paper_model, q0, qd0, t_end=0.1, method="RK4", step=step)
+        result = kneelig.simulate(
+            paper_model,
+            q0,
+            qd0,
+            t_end=0.1,
+            method="RK4",
+            step=step,
+            t_eval=np.linspace(0, 0.1, 101),
+        )
         errors.append(np.max(np.abs(result.q[-1] - short_reference.q[-1])))
     assert errors[1] < errors[0] / 10  # 2⁴ = 16 in the asymptotic range
     assert result.nfev == 4 * round(0.1 / 2e-5)
 
 
 def test_default_output_times(paper_landing) -> None:
-    assert paper_landing.t.shape == (1001,)
-    assert paper_landing.q.shape == paper_landing.qd.shape == (1001, 4)
-    np.testing.assert_allclose(np.diff(paper_landing.t), 1e-3)
+    t = paper_landing.t
+    assert t.shape == (200 + 480 + 951,) and t[0] == 0.0 and t[-1] == 1.0
+    assert paper_landing.q.shape == paper_landing.qd.shape == (t.size, 4)
+    steps = np.diff(t)
+    np.testing.assert_allclose(steps[t[:-1] < 2e-3], 1e-5, rtol=1e-9)
+    np.testing.assert_allclose(steps[(t[:-1] >= 2e-3) & (t[:-1] < 0.05 - 1e-12)], 1e-4, rtol=1e-9)
+    np.testing.assert_allclose(steps[t[:-1] >= 0.05 - 1e-12], 1e-3, rtol=1e-9)
+    assert kneelig.simulation.default_output_times(0.3)[-1] == 0.3
 
 
 def test_accelerations_on_demand(paper_landing) -> None:
     qdd = paper_landing.accelerations()
-    assert qdd.shape == (1001, 4)
+    assert qdd.shape == (paper_landing.t.size, 4)
     # the sampled velocity's derivative matches the accelerations late in the landing
     dv = np.gradient(paper_landing.qd[:, 0], paper_landing.t)
-    np.testing.assert_allclose(dv[600:900], qdd[600:900, 0], rtol=0, atol=2e-2)
+    late = (paper_landing.t > 0.6) & (paper_landing.t < 0.9)
+    np.testing.assert_allclose(dv[late], qdd[late, 0], rtol=0, atol=2e-2)
 
 
 def test_derived_quantities(paper_landing, paper_model) -> None:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
+import inspect
 import math
 import os
 import signal
@@ -15,7 +18,20 @@ import pandas as pd
 import pytest
 
 import kneelig
-from kneelig.sweep import case_id, expand_grid, sweep
+from kneelig.landing import PAPER_POSTURE
+from kneelig.paper import PAPER_DROP_HEIGHT
+from kneelig.simulation import DEFAULT_RTOL
+from kneelig.sweep import (
+    base_subject,
+    case_id,
+    case_parameters,
+    check_settings,
+    expand_grid,
+    sweep,
+    sweep_id,
+)
+
+sweep_module = importlib.import_module("kneelig.sweep")  # kneelig.sweep is the function
 
 FAST = {"t_end": 0.3, "rtol": 1e-6, "atol": 1e-8}
 GRID = {
@@ -45,9 +61,71 @@ def test_rows_and_outcomes(serial, base) -> None:
     result = kneelig.simulate_landing(base, row.drop_height, posture, **FAST)
     assert row.peak_ligament_strain == np.max(result.ligament_strain)
     assert row.final_theta2 == result.q[-1, 1]
+    final_velocities = [row.final_dtheta1, row.final_dtheta2, row.final_dtheta3, row.final_dx]
+    assert final_velocities == list(result.qd[-1])
     assert row.peak_grf_bw == pytest.approx(
         np.max(result.ground_reaction()[:, 1]) / (base.total_mass * base.gravity)
     )
+
+
+def test_sweep_id_column(serial, base) -> None:
+    settings = check_settings(
+        drop_height=PAPER_DROP_HEIGHT,
+        posture=PAPER_POSTURE,
+        knee="free",
+        initial_velocity="impulse",
+        t_end=FAST["t_end"],
+        simulate_options={"rtol": FAST["rtol"], "atol": FAST["atol"]},
+    )
+    assert list(serial.columns[:2]) == ["case_id", "sweep_id"]
+    assert (serial["sweep_id"] == sweep_id(base, settings)).all()
+
+
+def test_sweep_id_is_stable_and_sensitive(base) -> None:
+    settings = check_settings(
+        drop_height=0.5,
+        posture=(0.5, 1.0, 0.6),
+        knee="free",
+        initial_velocity="impulse",
+        t_end=1.0,
+        simulate_options={},
+    )
+    here = sweep_id(base, settings)
+    # equal parameters built anew, and the default rtol passed explicitly, give the same id
+    assert sweep_id(kneelig.Parameters.paper(bone_contact=True), settings) == here
+    explicit = {**settings, "simulate_options": {"rtol": DEFAULT_RTOL}}
+    assert sweep_id(base, explicit) == here
+    # ... and another process computes the same id
+    code = (
+        "import kneelig; from kneelig.sweep import check_settings, sweep_id; "
+        "s = check_settings(drop_height=0.5, posture=(0.5, 1.0, 0.6), knee='free', "
+        "initial_velocity='impulse', t_end=1.0, simulate_options={}); "
+        "print(sweep_id(kneelig.Parameters.paper(bone_contact=True), s))"
+    )
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert other.stdout.strip() == here, other.stderr
+    # a change below numpy's printed precision still changes the id
+    stiffer = base.muscles.stiffness + np.array([1e-9, 0.0, 0.0])  # [N m/rad]
+    changed = dataclasses.replace(
+        base, muscles=dataclasses.replace(base.muscles, stiffness=stiffer)
+    )
+    assert sweep_id(changed, settings) != here
+    assert sweep_id(base, {**settings, "knee": "locked"}) != here
+
+
+def test_default_drop_height_is_the_papers() -> None:
+    assert inspect.signature(sweep).parameters["drop_height"].default == PAPER_DROP_HEIGHT
+
+
+def test_base_subject_from_winter_table(base) -> None:
+    assert base_subject(base) == pytest.approx((70.0, 1.67), rel=1e-12)
+    subject = kneelig.Parameters.from_subject(63.0, 1.72)
+    assert base_subject(subject) == pytest.approx((63.0, 1.72), rel=1e-12)
+    only_mass = case_parameters(base, {"mass": 60.0})
+    expected = kneelig.winter_segments(60.0, 1.67)
+    for segment, reference in zip(only_mass.segments, expected, strict=True):
+        assert segment.length == pytest.approx(reference.length, rel=1e-12)
+        assert segment.mass == pytest.approx(reference.mass, rel=1e-12)
 
 
 def test_recovery_columns(base) -> None:
@@ -89,6 +167,41 @@ def test_bad_grid(base, grid, name) -> None:
     assert info.value.name == name
 
 
+@pytest.mark.parametrize(
+    ("settings", "name"),
+    [
+        ({"knee": "bent"}, "knee"),
+        ({"initial_velocity": "magic"}, "initial_velocity"),
+        ({"t_end": 0.0}, "t_end"),
+        ({"t_end": -1.0}, "t_end"),
+        ({"t_end": math.nan}, "t_end"),
+        ({"t_end": "long"}, "t_end"),
+        ({"drop_height": -0.1}, "drop_height"),
+        ({"drop_height": math.inf}, "drop_height"),
+        ({"posture": (0.5, 1.0)}, "posture"),
+        ({"posture": (0.5, math.nan, 0.6)}, "posture"),
+        ({"posture": (0.5, 4.0, 0.6)}, "posture"),
+        ({"processes": 0}, "processes"),
+        ({"processes": 1.5}, "processes"),
+        ({"rtoll": 1e-6}, "rtoll"),
+        ({"distraction": 0.001}, "distraction"),
+        ({"method": "Euler"}, "method"),
+        ({"rtol": -1e-6}, "rtol"),
+        ({"atol": math.nan}, "atol"),
+        ({"t_eval": [0.0, 2.0]}, "t_eval"),
+        ({"resume": True}, "resume"),
+    ],
+)
+def test_bad_setting_raises_before_running(base, monkeypatch, settings, name) -> None:
+    def never(*args, **kwargs):
+        raise AssertionError("a landing ran despite a bad setting")
+
+    monkeypatch.setattr(sweep_module, "_execute", never)
+    with pytest.raises(kneelig.ParameterError) as info:
+        sweep(base, [{"drop_height": 0.5}], **settings)
+    assert info.value.name == name
+
+
 def test_failed_landing_gives_a_row(base) -> None:
     frame = sweep(base, [{"drop_height": 0.5}, {"drop_height": -1.0}], processes=1, **FAST)
     assert frame.loc[0, "error"] == ""
@@ -117,6 +230,71 @@ def test_resume_skips_finished_rows(base, serial, tmp_path) -> None:
     assert (resumed.message.iloc[:3] == "from the first run").all()
     numeric = resumed.drop(columns=["message"])
     pd.testing.assert_frame_equal(numeric, serial.drop(columns=["message"]))
+
+
+def test_resume_with_changed_settings_raises(base, tmp_path) -> None:
+    output = tmp_path / "sweep.csv"
+    cases = expand_grid(GRID)
+    sweep(base, cases[:2], processes=1, output=output, **FAST)
+    before = output.read_text()
+    stiffer = dataclasses.replace(base.ligament, stiffness=base.ligament.stiffness * 1.01)
+    changes = [
+        (base, {**FAST, "t_end": 0.25}),
+        (base, {**FAST, "rtol": 1e-7}),
+        (base, {**FAST, "knee": "locked"}),
+        (base, {**FAST, "posture": (0.5, 1.0, 0.6)}),
+        (base, {**FAST, "drop_height": 0.4}),
+        (dataclasses.replace(base, ligament=stiffer), FAST),
+        (kneelig.Parameters.paper(bone_contact=False), FAST),
+    ]
+    for parameters, options in changes:
+        with pytest.raises(kneelig.ParameterError, match="another sweep") as info:
+            sweep(parameters, GRID, processes=1, output=output, resume=True, **options)
+        assert info.value.name == "resume"
+    assert output.read_text() == before  # nothing was appended
+    # the same sweep, with a default passed explicitly, still resumes
+    resumed = sweep(base, GRID, processes=1, output=output, resume=True, method="LSODA", **FAST)
+    assert len(resumed) == 8 and (resumed.error == "").all()
+
+
+def test_resume_refuses_a_file_without_sweep_ids(base, tmp_path) -> None:
+    output = tmp_path / "sweep.csv"
+    sweep(base, [{"drop_height": 0.3}], processes=1, output=output, **FAST)
+    legacy = pd.read_csv(output).drop(columns=["sweep_id"])
+    legacy.to_csv(output, index=False)
+    with pytest.raises(kneelig.ParameterError, match="another sweep") as info:
+        sweep(base, [{"drop_height": 0.3}], processes=1, output=output, resume=True, **FAST)
+    assert info.value.name == "resume"
+
+
+def test_existing_output_needs_resume_or_overwrite(base, tmp_path) -> None:
+    output = tmp_path / "sweep.csv"
+    output.write_text("precious\n")
+    with pytest.raises(kneelig.ParameterError, match="exists") as info:
+        sweep(base, [{"drop_height": 0.3}], processes=1, output=output, **FAST)
+    assert info.value.name == "output"
+    assert output.read_text() == "precious\n"
+    with pytest.raises(kneelig.ParameterError) as info:
+        sweep(base, [{"drop_height": 0.3}], output=output, resume=True, overwrite=True, **FAST)
+    assert info.value.name == "overwrite"
+    frame = sweep(base, [{"drop_height": 0.3}], processes=1, output=output, overwrite=True, **FAST)
+    written = pd.read_csv(output, keep_default_na=False)
+    assert list(written.columns) == list(frame.columns) and len(written) == 1
+    assert written.case_id[0] == frame.case_id[0]
+    assert written.final_dtheta2[0] == frame.final_dtheta2[0]  # repr round-trips exactly
+
+
+def test_cli_sweep_existing_output(tmp_path, capsys) -> None:
+    from kneelig.cli import main
+
+    output = tmp_path / "sweep.csv"
+    output.write_text("precious\n")
+    argv = ["sweep", "--drop-height", "0.3", "--t-end", "0.05", "--processes", "1"]
+    argv += ["--output", str(output), "--no-progress"]
+    assert main(argv) == 2
+    assert "--overwrite" in capsys.readouterr().err and output.read_text() == "precious\n"
+    assert main([*argv, "--overwrite"]) == 0
+    assert len(pd.read_csv(output)) == 1
 
 
 def test_cli_sweep_interrupted_then_resumed(tmp_path) -> None:

@@ -6,7 +6,7 @@
     <inertial>
       <origin xyz="0.0 0.0 0.23293493999999992" rpy="0 0 0"/>
       <mass value="6.51"/>
-      <inertia ixx="0.10020689321155403" ixy="0.0" ixz="0.0" iyy="0.10020689321155403" iyz="0.0" izz="0.010020599321155404"/>
+      <inertia ixx="0.10020689300456082" ixy="0.0" ixz="0.0" iyy="0.10020689300456082" iyz="0.0" izz="0.010020599114162192"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.20540999999999995" rpy="0 0 0"/>
@@ -17,8 +17,8 @@
   <link name="ligament">
     <inertial>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <mass value="0.001"/>
-      <inertia ixx="1e-07" ixy="0.0" ixz="0.0" iyy="1e-07" iyz="0.0" izz="1e-07"/>
+      <mass value="0.0014"/>
+      <inertia ixx="1.0020699321155403e-07" ixy="0.0" ixz="0.0" iyy="1.0020699321155403e-07" iyz="0.0" izz="1.0020699321155403e-07"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.0" rpy="0 0 0"/>
@@ -28,9 +28,9 @@
   </link>
   <link name="thigh">
     <inertial>
-      <origin xyz="0.0 0.0 0.23200462175869707" rpy="0 0 0"/>
-      <mass value="13.999"/>
-      <inertia ixx="0.24445705920604244" ixy="0.0" ixz="0.0" iyy="0.24445705920604244" iyz="0.0" izz="0.024451088150583514"/>
+      <origin xyz="0.0 0.0 0.23201125112511256" rpy="0 0 0"/>
+      <mass value="13.9986"/>
+      <inertia ixx="0.24443552813301794" ixy="0.0" ixz="0.0" iyy="0.24443552813301794" iyz="0.0" izz="0.024451088150583514"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.20457500000000003" rpy="0 0 0"/>
@@ -55,7 +55,7 @@
     <child link="shank"/>
     <origin xyz="0 0 0.0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="3.14159" effort="1e6" velocity="100"/>
+    <limit lower="-6.283185" upper="6.283185" effort="1e6" velocity="100"/>
   </joint>
   <joint name="knee_ligament" type="prismatic">
     <parent link="shank"/>
@@ -69,13 +69,13 @@
     <child link="thigh"/>
     <origin xyz="0 0 0.0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-3.14159" upper="3.14159" effort="1e6" velocity="100"/>
+    <limit lower="-6.283185" upper="6.283185" effort="1e6" velocity="100"/>
   </joint>
   <joint name="hip" type="revolute">
     <parent link="thigh"/>
     <child link="trunk"/>
     <origin xyz="0 0 0.40915000000000007" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="3.14159" effort="1e6" velocity="100"/>
+    <limit lower="-6.283185" upper="6.283185" effort="1e6" velocity="100"/>
   </joint>
 </robot>

@@ -133,6 +133,10 @@ def _sweep(args: argparse.Namespace) -> int:
             grid[key] = [float(np.deg2rad(v)) if degrees else v for v in values]
     for key, values in args.set or []:
         grid[key] = values
+    output = Path(args.output)
+    if output.exists() and not (args.resume or args.overwrite):
+        print(f"kneelig: error: {output} exists; pass --resume or --overwrite", file=sys.stderr)
+        return 2
     client = None
     if args.scheduler:
         try:
@@ -141,7 +145,6 @@ def _sweep(args: argparse.Namespace) -> int:
             print("kneelig: --scheduler needs dask: pip install 'kneelig[dask]'", file=sys.stderr)
             return 2
         client = Client(args.scheduler)  # type: ignore[no-untyped-call]
-    output = Path(args.output)
     already = 0
     if args.resume and output.exists():
         already = max(0, sum(1 for _ in output.open(encoding="utf-8")) - 1)
@@ -168,6 +171,7 @@ def _sweep(args: argparse.Namespace) -> int:
             processes=args.processes,
             output=output,
             resume=args.resume,
+            overwrite=args.overwrite,
             progress=progress,
         )
     except KeyboardInterrupt:
@@ -267,6 +271,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--scheduler", default=None, help="Dask scheduler address, tcp://host:port")
     sw.add_argument("--output", default="sweep.csv", help="CSV file of rows (default sweep.csv)")
     sw.add_argument("--resume", action="store_true", help="skip rows already in --output")
+    sw.add_argument("--overwrite", action="store_true", help="replace an existing --output")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.set_defaults(handler=_sweep)
     return parser

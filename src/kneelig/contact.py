@@ -27,9 +27,13 @@ values E = 5 MPa, ν = 0.45, giving k_c ≈ 1.8e9 N/m² (:data:`DRAINED`). A lan
 knee within milliseconds, where cartilage responds undrained: nearly incompressible and
 stiffer (Oloyede, Flachsmann and Broom, "The dramatic influence of loading velocity on the
 compressive response of articular cartilage", Connect. Tissue Res. 27(4), 1992). The default,
-:data:`IMPACT`, uses E = 10 MPa, ν = 0.49: k_c ≈ 1.6e10 N/m². With it the paper's landing
-(Table II) compresses the knee by at most 1.6 mm; with the drained values, 4.0 mm
-(``tests/test_contact.py``). The Hunt-Crossley damping factor α = 1 s/m is a cartilage-scale
+:data:`IMPACT`, takes E = 10 MPa (twice the drained modulus) and ν = 0.49 (nearly
+incompressible): k_c ≈ 1.6e10 N/m². These two values are kneelig's choice within that regime,
+not a measured pair, and the result is sensitive to ν through K ∝ 1/(1 - 2ν). With them the
+paper's landing (Table II, whose loads reach 130 BW) compresses the knee by at most 1.99 mm,
+just inside issue 3's 2 mm; with ν = 0.48 it would be 2.4 mm, and with the drained
+values 4.0 mm (``tests/test_contact.py``). A landing from 0.5 m with the impact map's
+velocities compresses it by 0.67 mm. The Hunt-Crossley damping factor α = 1 s/m is a cartilage-scale
 value: Hunt and Crossley ("Coefficient of restitution interpreted as damping in vibroimpact",
 J. Appl. Mech. 42(2), 1975) relate it to the coefficient of restitution by e ≈ 1 - α v, so
 e ≈ 0.5 for a 0.5 m/s impact; it is a modelling choice, not a measured property.

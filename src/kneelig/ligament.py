@@ -8,8 +8,8 @@ OpenSim's ``Blankevoort1991Ligament``:
 .. math::
 
     F_e(e) = \begin{cases}
-        0 & e < 0 \
-        \dfrac{k_L e^2}{4 e_l} & 0 \le e \le 2 e_l \
+        0 & e < 0 \\
+        \dfrac{k_L e^2}{4 e_l} & 0 \le e \le 2 e_l \\
         k_L (e - e_l) & e > 2 e_l
     \end{cases}
 
@@ -24,8 +24,8 @@ branch restored, so that it is continuous at :math:`e = 2 e_l` and :math:`dV/dx 
 .. math::
 
     V_L(x) = \begin{cases}
-        0 & e < 0 \
-        \dfrac{k_L x^3}{12 e_l L_0^2} & 0 \le e \le 2 e_l \
+        0 & e < 0 \\
+        \dfrac{k_L x^3}{12 e_l L_0^2} & 0 \le e \le 2 e_l \\
         k_L x \dfrac{x - 2 e_l L_0}{2 L_0} + \tfrac23 k_L e_l^2 L_0 & e > 2 e_l
     \end{cases}
 

@@ -9,7 +9,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from .contact import BoneContact
 from .coordinates import com_position, segment_points
+from .ligament import Ligament
+from .muscles import Muscles
 
 if TYPE_CHECKING:
     from .impact import Impact
@@ -25,8 +28,12 @@ RECOVERY_TOLERANCE = np.deg2rad(1.0)
 class Energies:
     """Energy account of a trajectory, each of shape (N,) [J].
 
-    ``total = kinetic + gravitational + muscle_elastic + ligament_elastic + contact_elastic -
-    torque_work + dissipated`` is constant along an exact solution.
+    ``total = kinetic + gravitational + muscle_elastic + ligament_elastic + contact_elastic +
+    other_elastic - torque_work + dissipated`` is constant along an exact solution. The elastic
+    terms sum the model's force elements by type (:class:`~kneelig.muscles.Muscles`,
+    :class:`~kneelig.ligament.Ligament`, :class:`~kneelig.contact.BoneContact`, and any other);
+    ``torque_work`` is the work of every element's active sources, ``dissipated`` that of every
+    damper.
     """
 
     kinetic: Array
@@ -34,6 +41,7 @@ class Energies:
     muscle_elastic: Array
     ligament_elastic: Array
     contact_elastic: Array
+    other_elastic: Array
     torque_work: Array
     dissipated: Array
 
@@ -46,6 +54,7 @@ class Energies:
             + self.muscle_elastic
             + self.ligament_elastic
             + self.contact_elastic
+            + self.other_elastic
             - self.torque_work
             + self.dissipated
         )
@@ -161,16 +170,19 @@ class SimulationResult:
         kinetic = np.array(
             [self.model.kinetic_energy(q, qd) for q, qd in zip(self.q, self.qd, strict=True)]
         )
+        elastic = {kind: np.zeros(self.t.size) for kind in (Muscles, Ligament, BoneContact, None)}
+        for element in self.model.force_elements:  # what the integrator summed
+            kind = next(
+                (k for k in (Muscles, Ligament, BoneContact) if isinstance(element, k)), None
+            )
+            elastic[kind] = elastic[kind] + element.potential_energy(self.q)
         return Energies(
             kinetic=kinetic,
             gravitational=p.total_mass * p.gravity * self.com_position[:, 1],
-            muscle_elastic=p.muscles.potential_energy(self.q),
-            ligament_elastic=p.ligament.potential_energy(self.q),
-            contact_elastic=(
-                np.zeros(self.t.size)
-                if p.bone_contact is None
-                else p.bone_contact.potential_energy(self.q)
-            ),
+            muscle_elastic=elastic[Muscles],
+            ligament_elastic=elastic[Ligament],
+            contact_elastic=elastic[BoneContact],
+            other_elastic=elastic[None],
             torque_work=self.torque_work,
             dissipated=self.dissipated_work,
         )

@@ -49,8 +49,11 @@ fixed-step classic Runge-Kutta."""
 DEFAULT_METHOD = "LSODA"
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-9
-DEFAULT_OUTPUT_STEP = 1e-3
-"""Spacing [s] of the default output times."""
+DEFAULT_OUTPUT_STEPS = ((2e-3, 1e-5), (50e-3, 1e-4), (math.inf, 1e-3))
+"""The default output times: every 10 µs for the first 2 ms, every 0.1 ms until 50 ms, then
+every 1 ms, as (until [s], spacing [s]) pairs. The impact transient is short: after a landing
+from a height the vertical ground reaction peaks about 0.2 ms after the impact, and a 1 ms grid
+reads that peak 7 % low; peaks of a result are the peaks of its samples."""
 DEFAULT_RK4_STEP = 1e-5
 """The classic RK4's default fixed step [s]."""
 ODEINT_MAX_STEPS = 100_000
@@ -134,11 +137,42 @@ def _odeint(
     return (ys if starts_at_zero else ys[1:]), evaluations, message
 
 
+def _overflow_as_infinity(rhs: Callable[[float, Array], Array]) -> Callable[[float, Array], Array]:
+    """``rhs`` returning +inf where Python float arithmetic overflows (a diverging state).
+
+    The fast path computes on Python floats, whose ``**`` raises :class:`OverflowError`
+    instead of returning inf; the integrators then fail as for any non-finite state, with an
+    :class:`~kneelig.errors.IntegrationError`.
+    """
+
+    def guarded(t: float, y: Array) -> Array:
+        try:
+            return rhs(t, y)
+        except OverflowError:
+            return np.full(y.shape, np.inf)
+
+    return guarded
+
+
+def default_output_times(t_end: float) -> Array:
+    """The default output times [s] from 0 to ``t_end`` (:data:`DEFAULT_OUTPUT_STEPS`)."""
+    pieces, start = [], 0.0
+    for until, spacing in DEFAULT_OUTPUT_STEPS:
+        stop = min(until, t_end)
+        if stop > start:
+            count = max(1, math.ceil((stop - start) / spacing - 1e-9))
+            pieces.append(np.linspace(start, stop, count + 1)[:-1])
+            start = stop
+    return np.append(np.concatenate(pieces), t_end)
+
+
 def _output_times(t_end: float, t_eval: ArrayLike | None) -> Array:
     if t_eval is None:
-        count = max(2, math.ceil(t_end / DEFAULT_OUTPUT_STEP - 1e-9) + 1)
-        return np.linspace(0.0, t_end, count)
-    times = np.asarray(t_eval, dtype=float)
+        return default_output_times(t_end)
+    try:
+        times = np.asarray(t_eval, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError("t_eval", f"must be real times [s], got {t_eval!r}") from None
     if times.ndim != 1 or times.size < 2:
         raise ParameterError(
             "t_eval", f"must be a 1-D array of >= 2 times, got shape {times.shape}"
@@ -211,7 +245,8 @@ def simulate(
     rtol, atol
         Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.
     t_eval
-        Output times [s] in [0, t_end], increasing; default every 1 ms from 0 to t_end.
+        Output times [s] in [0, t_end], increasing; default :func:`default_output_times`
+        (every 10 µs for the first 2 ms, every 0.1 ms to 50 ms, then every 1 ms).
     step
         The RK4's largest step [s], > 0 (ignored by the other methods).
 
@@ -238,7 +273,7 @@ def simulate(
     step = _checks.positive("step", step)
     times = _output_times(t_end, t_eval)
 
-    rhs = state_derivative(model)
+    rhs = _overflow_as_infinity(state_derivative(model))
     y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
     if method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)

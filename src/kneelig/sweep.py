@@ -4,8 +4,10 @@
 :class:`pandas.DataFrame` with one row per landing. It runs on all local cores by default (a
 process pool) or on a Dask cluster when given a ``dask.distributed.Client``. Rows stream to a
 CSV file as they finish, so an interrupted sweep loses nothing, and ``resume=True`` skips the
-rows already in the file. A landing that fails gives a row with its error; it does not stop
-the sweep.
+rows already in the file. Every row carries a ``sweep_id``, a hash of the base parameters and
+the settings (:func:`sweep_id`), and resuming a file written by another sweep raises instead of
+mixing the two; an existing file is replaced only with ``overwrite=True``. A landing that fails
+gives a row with its error; it does not stop the sweep. Bad settings raise before anything runs.
 
 Grid keys (values in SI units, angles in radians):
 
@@ -25,6 +27,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import hashlib
+import inspect
 import itertools
 import json
 import math
@@ -37,11 +40,15 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .anthropometry import winter_segments
+from . import _checks
+from .anthropometry import WINTER_TABLE, winter_segments
 from .errors import ParameterError
+from .impact import IMPACT_METHODS, KNEE_MODES
 from .landing import PAPER_POSTURE, simulate_landing
+from .paper import PAPER_DROP_HEIGHT
 from .parameters import Parameters
 from .result import RECOVERY_TOLERANCE, SimulationResult
+from .simulation import METHODS, _output_times, simulate
 
 Case = dict[str, float]
 
@@ -60,11 +67,26 @@ OUTCOME_COLUMNS = (
     "final_theta2",
     "final_theta3",
     "final_x",
+    "final_dtheta1",
+    "final_dtheta2",
+    "final_dtheta3",
+    "final_dx",
     "status",
     "message",
     "error",
 )
-"""Outcome columns of a sweep's rows (besides ``case_id`` and the grid's own keys)."""
+"""Outcome columns of a sweep's rows (besides ``case_id``, ``sweep_id`` and the grid's keys).
+
+Final state at ``t_end``: ``final_theta1..3`` [rad], ``final_x`` [m], ``final_dtheta1..3``
+[rad/s] and ``final_dx`` [m/s]."""
+
+SIMULATE_OPTIONS = tuple(
+    name
+    for name, parameter in inspect.signature(simulate).parameters.items()
+    if name not in ("model", "q0", "qd0", "t_end")
+    and parameter.kind in (parameter.POSITIONAL_OR_KEYWORD, parameter.KEYWORD_ONLY)
+)
+"""The ``**simulate_options`` :func:`sweep` accepts: :func:`kneelig.simulate`'s keywords."""
 
 
 # -- the grid -------------------------------------------------------------------------------
@@ -128,8 +150,9 @@ def case_parameters(base: Parameters, case: Case) -> Parameters:
     """``base`` with the case's subject and dotted-name parameters applied."""
     parameters = base
     if "mass" in case or "height" in case:
-        mass = case.get("mass", sum(s.mass for s in base.segments) / _WINTER_MASS_FRACTION)
-        height = case.get("height", base.segments[0].length / _WINTER_SHANK_FRACTION)
+        base_mass, base_height = base_subject(base)
+        mass = case.get("mass", base_mass)  # [kg]
+        height = case.get("height", base_height)  # [m]
         parameters = dataclasses.replace(parameters, segments=winter_segments(mass, height))
     for key, value in case.items():
         if key in LANDING_KEYS:
@@ -138,8 +161,23 @@ def case_parameters(base: Parameters, case: Case) -> Parameters:
     return parameters
 
 
-_WINTER_MASS_FRACTION = 2 * 0.0465 + 2 * 0.100 + 0.678
-_WINTER_SHANK_FRACTION = 0.285 - 0.039
+def base_subject(parameters: Parameters) -> tuple[float, float]:
+    """Body mass [kg] and height [m] of the subject behind ``parameters``' segments.
+
+    Inverts :data:`~kneelig.anthropometry.WINTER_TABLE`: the mass is the segments' total mass
+    over the sum of Winter's mass fractions, the height the shank length over its length
+    fraction. A grid that sets only ``mass`` (or only ``height``) keeps the other from here.
+
+    Returns
+    -------
+    mass, height
+        m [kg] and h [m].
+    """
+    mass_fraction = sum(row.mass_fraction for row in WINTER_TABLE)  # [1] of body mass
+    shank = next(row for row in WINTER_TABLE if row.name == "shank")
+    mass = parameters.total_mass / mass_fraction  # [kg]
+    height = parameters.segments[0].length / shank.length_fraction  # [m]
+    return mass, height
 
 
 def _dotted_holder(parameters: Parameters, key: str) -> tuple[Any, str, str]:
@@ -214,6 +252,10 @@ def run_case(base: Parameters, case: Case, settings: Mapping[str, Any]) -> dict[
             final_theta2=float(result.q[-1, 1]),
             final_theta3=float(result.q[-1, 2]),
             final_x=float(result.q[-1, 3]),
+            final_dtheta1=float(result.qd[-1, 0]),
+            final_dtheta2=float(result.qd[-1, 1]),
+            final_dtheta3=float(result.qd[-1, 2]),
+            final_dx=float(result.qd[-1, 3]),
             status=int(result.status),
             message=result.message,
             error="",
@@ -229,7 +271,7 @@ def sweep(
     base_parameters: Parameters,
     grid: Mapping[str, Sequence[float]] | Sequence[Mapping[str, float]],
     *,
-    drop_height: float = 0.5,
+    drop_height: float = PAPER_DROP_HEIGHT,
     posture: Sequence[float] = PAPER_POSTURE,
     knee: str = "free",
     initial_velocity: str = "impulse",
@@ -238,6 +280,7 @@ def sweep(
     processes: int | None = None,
     output: str | Path | None = None,
     resume: bool = False,
+    overwrite: bool = False,
     progress: Callable[[int, int], None] | None = None,
     **simulate_options: Any,
 ) -> pd.DataFrame:
@@ -250,32 +293,49 @@ def sweep(
     grid
         A dict of lists (their product) or a list of dicts; keys in the module docstring.
     drop_height
-        H [m] where the grid has no ``drop_height``.
+        H [m], finite and >= 0, where the grid has no ``drop_height``; default the paper's
+        :data:`~kneelig.paper.PAPER_DROP_HEIGHT` (0.5 m).
     posture
-        Base (θ1, θ2, θ3) at landing [rad]; the paper's (30°, 55°, 33°) by default.
-    knee, initial_velocity
-        As in :func:`kneelig.simulate_landing`.
+        Base (θ1, θ2, θ3) at landing [rad], three finite angles in (-π, π); the paper's
+        (30°, 55°, 33°) by default.
+    knee
+        One of :data:`~kneelig.impact.KNEE_MODES`, as in :func:`kneelig.simulate_landing`.
+    initial_velocity
+        One of :data:`~kneelig.impact.IMPACT_METHODS`, as in :func:`kneelig.simulate_landing`.
     t_end
-        Duration of each landing [s]; ``recovered`` is judged at its end.
+        Duration of each landing [s], finite and > 0; ``recovered`` is judged at its end.
     client
         A ``dask.distributed.Client``: run on its cluster (each landing retried up to 3 times if
         a worker dies). Default: a local process pool.
     processes
-        Local worker processes (default: all cores; 1 runs serially in this process).
+        Local worker processes, an integer >= 1 (default: all cores; 1 runs serially in this
+        process).
     output
         A CSV file that receives each row as it finishes.
     resume
-        Skip the cases whose rows are already in ``output``.
+        Skip the cases whose rows are already in ``output``. The file must hold rows of this
+        same sweep (the same :func:`sweep_id`).
+    overwrite
+        Replace an existing ``output``. Without it (or ``resume``) an existing file raises.
     progress
         Called as ``progress(done, total)`` after each landing (the CLI's progress bar).
     **simulate_options
-        Passed to :func:`kneelig.simulate` (``method``, ``rtol``, ``atol``, ...).
+        Passed to :func:`kneelig.simulate`: any of :data:`SIMULATE_OPTIONS` (``method``,
+        ``rtol``, ``atol``, ``t_eval`` [s], ``step`` [s]).
 
     Returns
     -------
     pandas.DataFrame
-        One row per case, in grid order: ``case_id``, the grid's keys and
-        :data:`OUTCOME_COLUMNS` (angles in rad, ``final_x`` in m, forces in N).
+        One row per case, in grid order: ``case_id``, ``sweep_id``, the grid's keys and
+        :data:`OUTCOME_COLUMNS` (angles in rad, ``final_x`` in m, velocities in rad/s and m/s,
+        forces in N).
+
+    Raises
+    ------
+    ParameterError
+        Before any landing runs, naming the argument: for a bad grid or setting, an unknown
+        simulate option, ``resume`` on a file of another sweep, or an existing ``output``
+        without ``resume`` or ``overwrite``. A landing that fails gives a row with its error.
     """
     cases = expand_grid(grid)
     if not isinstance(base_parameters, Parameters):
@@ -283,37 +343,205 @@ def sweep(
     for key in dict.fromkeys(k for case in cases for k in case):
         if "." in key:
             _dotted_holder(base_parameters, key)
+    settings = check_settings(
+        drop_height=drop_height,
+        posture=posture,
+        knee=knee,
+        initial_velocity=initial_velocity,
+        t_end=t_end,
+        simulate_options=simulate_options,
+    )
+    if processes is not None and (
+        isinstance(processes, bool) or not isinstance(processes, int | np.integer) or processes < 1
+    ):
+        raise ParameterError("processes", f"must be an integer >= 1, got {processes!r}")
     if resume and output is None:
         raise ParameterError("resume", "needs an output file to resume from")
-    if processes is not None and processes < 1:
-        raise ParameterError("processes", f"must be >= 1, got {processes}")
-    settings = {
-        "drop_height": drop_height,
-        "posture": tuple(float(a) for a in posture),
-        "knee": knee,
-        "initial_velocity": initial_velocity,
-        "t_end": t_end,
-        "simulate_options": simulate_options,
-    }
+    if resume and overwrite:
+        raise ParameterError("overwrite", "contradicts resume=True; pass one of them")
+    this_sweep = sweep_id(base_parameters, settings)
     ids = [case_id(case) for case in cases]
+    columns = [
+        "case_id",
+        "sweep_id",
+        *dict.fromkeys(k for case in cases for k in case),
+        *OUTCOME_COLUMNS,
+    ]
     rows: dict[str, dict[str, Any]] = {}
     path = Path(output) if output is not None else None
-    if path is not None and resume and path.exists():
-        rows.update(_read_rows(path))
-    elif path is not None and path.exists():
-        path.unlink()
+    fieldnames = columns
+    if path is not None and path.exists():
+        if resume:
+            header, rows = _read_rows(path)
+            _check_resumable(path, header, rows, columns, this_sweep)
+            fieldnames = header or columns
+        elif overwrite:
+            path.unlink()
+        else:
+            raise ParameterError("output", f"{path} exists; pass resume=True or overwrite=True")
     pending = [case for case, cid in zip(cases, ids, strict=True) if cid not in rows]
     done, total = len(cases) - len(pending), len(cases)
-    columns = ["case_id", *dict.fromkeys(k for case in cases for k in case), *OUTCOME_COLUMNS]
     for row in _execute(base_parameters, pending, settings, client, processes):
+        row["sweep_id"] = this_sweep
         rows[row["case_id"]] = row
         if path is not None:
-            _append_row(path, row, columns)
+            _append_row(path, row, fieldnames)
         done += 1
         if progress is not None:
             progress(done, total)
     frame = pd.DataFrame([rows[cid] for cid in ids], columns=columns)
     return frame.reset_index(drop=True)
+
+
+def check_settings(
+    *,
+    drop_height: float,
+    posture: Sequence[float],
+    knee: str,
+    initial_velocity: str,
+    t_end: float,
+    simulate_options: Mapping[str, Any],
+) -> dict[str, Any]:
+    """Check a sweep's settings and return them normalized (floats, a posture tuple).
+
+    Parameters
+    ----------
+    drop_height
+        H [m], finite and >= 0.
+    posture
+        (θ1, θ2, θ3) [rad], three finite angles in (-π, π).
+    knee
+        One of :data:`~kneelig.impact.KNEE_MODES`.
+    initial_velocity
+        One of :data:`~kneelig.impact.IMPACT_METHODS`.
+    t_end
+        Duration [s], finite and > 0.
+    simulate_options
+        Keywords of :func:`kneelig.simulate` (:data:`SIMULATE_OPTIONS`); ``method``, ``rtol``,
+        ``atol``, ``step`` and ``t_eval`` are checked as :func:`kneelig.simulate` checks them.
+
+    Returns
+    -------
+    dict
+        ``drop_height``, ``posture``, ``knee``, ``initial_velocity``, ``t_end`` and
+        ``simulate_options`` (as given), the settings :func:`run_case` reads.
+
+    Raises
+    ------
+    ParameterError
+        Naming the first bad setting (or the unknown simulate option).
+    """
+    if knee not in KNEE_MODES:
+        raise ParameterError("knee", f"must be one of {', '.join(KNEE_MODES)}; got {knee!r}")
+    if initial_velocity not in IMPACT_METHODS:
+        raise ParameterError(
+            "initial_velocity",
+            f"must be one of {', '.join(IMPACT_METHODS)}; got {initial_velocity!r}",
+        )
+    t_end = _checks.positive("t_end", t_end)  # [s]
+    drop_height = _checks.non_negative("drop_height", drop_height)  # [m]
+    angles = _checks.vector("posture", posture, 3)  # [rad]
+    if not np.all(np.abs(angles) < np.pi):
+        raise ParameterError("posture", f"angles must lie in (-π, π) rad, got {angles.tolist()}")
+    for key in simulate_options:
+        if key not in SIMULATE_OPTIONS:
+            raise ParameterError(
+                key,
+                f"unknown simulate option; kneelig.simulate accepts {', '.join(SIMULATE_OPTIONS)}",
+            )
+    if "method" in simulate_options and simulate_options["method"] not in METHODS:
+        raise ParameterError(
+            "method", f"must be one of {', '.join(METHODS)}; got {simulate_options['method']!r}"
+        )
+    for key in ("rtol", "atol", "step"):
+        if key in simulate_options:
+            _checks.positive(key, simulate_options[key])
+    if simulate_options.get("t_eval") is not None:
+        _output_times(t_end, simulate_options["t_eval"])
+    return {
+        "drop_height": drop_height,
+        "posture": tuple(float(a) for a in angles),
+        "knee": knee,
+        "initial_velocity": initial_velocity,
+        "t_end": t_end,
+        "simulate_options": dict(simulate_options),
+    }
+
+
+def sweep_id(base: Parameters, settings: Mapping[str, Any]) -> str:
+    """A stable identifier of a sweep: its base parameters and settings, not its grid.
+
+    The SHA-1 of a canonical JSON form (:func:`_canonical`: dataclasses field by field, arrays
+    entry by entry, every number as ``repr(float(x))``), so equal parameters give equal ids
+    in any process. Simulate options left at :func:`kneelig.simulate`'s defaults count as
+    given, so passing a default explicitly does not change the id.
+
+    Parameters
+    ----------
+    base
+        The sweep's base parameters.
+    settings
+        As returned by :func:`check_settings`.
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits.
+    """
+    defaults = {
+        name: parameter.default
+        for name, parameter in inspect.signature(simulate).parameters.items()
+        if name in SIMULATE_OPTIONS
+    }
+    options = {**defaults, **settings["simulate_options"]}
+    canonical = _canonical(
+        {"base_parameters": base, "settings": {**settings, "simulate_options": options}}
+    )
+    text = json.dumps(canonical, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _canonical(value: Any) -> Any:
+    """``value`` as plain JSON data: floats as ``repr(float(x))``, dataclasses by field."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        fields = {f.name: _canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {"__class__": type(value).__qualname__, **fields}
+    if isinstance(value, np.ndarray):
+        return [_canonical(item) for item in value.tolist()]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if value is None or isinstance(value, bool | str):
+        return value
+    if isinstance(value, int | float):
+        return repr(float(value))
+    if isinstance(value, Mapping):
+        return {str(key): _canonical(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_canonical(item) for item in value]
+    raise TypeError(f"cannot identify a sweep holding a {type(value).__name__}: {value!r}")
+
+
+def _check_resumable(
+    path: Path,
+    header: list[str],
+    rows: Mapping[str, Mapping[str, Any]],
+    columns: list[str],
+    this_sweep: str,
+) -> None:
+    """Raise unless the rows of ``path`` belong to this sweep and its columns match."""
+    others = sorted({str(row.get("sweep_id", "")) for row in rows.values()} - {this_sweep})
+    if others:
+        named = ", ".join(repr(other) if other else "none" for other in others)
+        raise ParameterError(
+            "resume",
+            f"{path} holds another sweep (sweep_id {named}; this one is {this_sweep!r}): the "
+            "base parameters or settings differ; use another output file or overwrite=True",
+        )
+    if header and set(header) != set(columns):
+        raise ParameterError(
+            "resume",
+            f"{path} has the columns {header}, this grid writes {columns}; use another output file",
+        )
 
 
 def _execute(
@@ -356,19 +584,27 @@ def _append_row(path: Path, row: Mapping[str, Any], columns: list[str]) -> None:
         os.fsync(handle.fileno())
 
 
-def _read_rows(path: Path) -> dict[str, dict[str, Any]]:
-    """Rows of a (possibly interrupted) sweep file; a torn last line is dropped."""
+def _read_rows(path: Path) -> tuple[list[str], dict[str, dict[str, Any]]]:
+    """Header and rows of a (possibly interrupted) sweep file; a torn last line is dropped."""
+    if path.stat().st_size == 0:
+        return [], {}
     frame = pd.read_csv(path, keep_default_na=False, on_bad_lines="skip", dtype=str)
     rows = {}
     for record in frame.to_dict("records"):
         if not record.get("case_id") or len(record) != len(frame.columns):
             continue
-        rows[str(record["case_id"])] = {k: _parse(k, v) for k, v in record.items()}
-    return rows
+        rows[str(record["case_id"])] = {str(k): _parse(str(k), v) for k, v in record.items()}
+    return [str(c) for c in frame.columns], rows
 
 
 def _parse(key: str, text: Any) -> Any:
-    if key in ("case_id", "message", "error"):
+    """The value of column ``key`` from its CSV text.
+
+    ``case_id``, ``sweep_id``, ``message`` and ``error`` are text, ``recovered`` a bool,
+    ``status`` an int; every other column (the grid's keys, the peaks, ``final_theta1..3``,
+    ``final_x``, ``final_dtheta1..3``, ``final_dx``) is a float, NaN when empty.
+    """
+    if key in ("case_id", "sweep_id", "message", "error"):
         return "" if text is None else str(text)
     if key == "recovered":
         return str(text) == "True"

@@ -16,10 +16,11 @@ about the long axis. Out-of-plane moments do not enter the planar dynamics; thes
 that every tensor is physically valid (positive, triangle inequality).
 
 The link between the prismatic joint and the knee. MuJoCo (and some other loaders) refuse a
-moving link without mass. The ``ligament`` link therefore carries a small body: a point mass
-:data:`LIGAMENT_LINK_MASS` at its origin B (the knee axis) with an isotropic inertia
-:data:`LIGAMENT_LINK_INERTIA` about it. Both are taken *exactly* out of the neighbours, so the
-chain's kinetic and potential energies are unchanged for every motion:
+moving link without mass. The ``ligament`` link therefore carries a small body: a point mass at
+its origin B (the knee axis), :data:`LIGAMENT_LINK_MASS_FRACTION` of the thigh's mass, with an
+isotropic inertia about it, :data:`LIGAMENT_LINK_INERTIA_FRACTION` of the shank's sagittal
+moment (both relative, so any valid subject stays valid). Both are taken *exactly* out of the
+neighbours, so the chain's kinetic and potential energies are unchanged for every motion:
 
 - a point mass at B on the ``ligament`` link moves exactly as a point mass at B on the thigh
   (B is on the knee axis, the thigh frame's origin), so it is removed from the thigh: the
@@ -34,6 +35,7 @@ the three Winter segments).
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -42,11 +44,17 @@ from numpy.typing import NDArray
 from .anthropometry import Segment
 from .parameters import Parameters
 
-LIGAMENT_LINK_MASS = 1.0e-3
-"""Mass [kg] carried by the link between the prismatic and the knee joint (exactly moved)."""
+LIGAMENT_LINK_MASS_FRACTION = 1.0e-4
+"""Mass of the link between the prismatic and the knee joint, as a fraction of the thigh's
+(exactly moved out of the thigh; 1.4 g for the paper's subject)."""
 
-LIGAMENT_LINK_INERTIA = 1.0e-7
-"""Isotropic inertia [kg m²] of that link about its origin (exactly moved)."""
+LIGAMENT_LINK_INERTIA_FRACTION = 1.0e-6
+"""Isotropic inertia of that link about its origin, as a fraction of the shank's sagittal
+moment (exactly moved out of the shank)."""
+
+JOINT_LIMIT = 2.0 * math.pi
+"""Revolute joints' URDF limits [rad], ±2π: wide enough for the paper's landing, whose knee
+flexes to 4.04 rad (Pinocchio and kneelig do not enforce them)."""
 
 LONG_AXIS_FRACTION = 0.1
 """Moment about a segment's long axis, as a fraction of its sagittal moment."""
@@ -86,7 +94,8 @@ def link_inertials(
     docstring explains.
     """
     shank, thigh, trunk = parameters.segments
-    mp, jp = LIGAMENT_LINK_MASS, LIGAMENT_LINK_INERTIA
+    mp = LIGAMENT_LINK_MASS_FRACTION * thigh.mass  # [kg]
+    jp = LIGAMENT_LINK_INERTIA_FRACTION * shank.inertia  # [kg m²]
     shank_tensor = _segment_tensor(shank) - jp * np.eye(3)
     thigh_com = np.array([0.0, 0.0, thigh.com])
     thigh_about_b = _segment_tensor(thigh) + _point_tensor(thigh.mass, thigh_com)
@@ -130,7 +139,8 @@ def _joint(name: str, kind: str, parent: str, child: str, z: float, axis: str) -
     limit = (
         '<limit lower="-0.5" upper="0.5" effort="1e6" velocity="100"/>'
         if kind == "prismatic"
-        else '<limit lower="-3.14159" upper="3.14159" effort="1e6" velocity="100"/>'
+        else f'<limit lower="{-JOINT_LIMIT:.6f}" upper="{JOINT_LIMIT:.6f}" '
+        'effort="1e6" velocity="100"/>'
     )
     return (
         f'  <joint name="{name}" type="{kind}">\n'

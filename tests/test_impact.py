@@ -49,18 +49,18 @@ def test_impact_conserves_angular_momentum_about_foot(paper_model, paper_paramet
 @pytest.mark.parametrize("q", POSTURES)
 @pytest.mark.parametrize("knee", ["free", "locked"])
 def test_impulse_momentum_equations_with_foot_at_rest(paper_model, q, knee):
-    """M_f (ν⁺ - ν⁻) = J_cᵀ Λ (+ the knee impulse) with the foot at rest after the impact."""
+    """The foot stops, and M_f (ν⁺ - ν⁻) = J_cᵀ Λ (+ the knee impulse) holds row by row."""
     impact = kneelig.post_impact_velocity(paper_model, q, 0.8, knee=knee)
+    np.testing.assert_allclose(impact.foot_velocity_after, 0.0, atol=1e-12)
     floating = floating_base_model(paper_model)
     data = floating.createData()
     mass = pin.crba(floating, data, np.concatenate([[0.0, 0.0], T @ q]))
-    after = np.concatenate([[0.0, 0.0], T @ impact.qd])  # foot velocity zero
+    after = np.concatenate([[0.0, 0.0], T @ impact.qd])
     before = np.array([0.0, *impact.foot_velocity_before[1:], 0.0, 0.0, 0.0, 0.0])
-    residual = mass @ (after - before)
     generalized_impulse = np.zeros(6)
     generalized_impulse[:2] = impact.foot_impulse
     generalized_impulse[3] = impact.knee_impulse
-    np.testing.assert_allclose(residual, generalized_impulse, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(mass @ (after - before), generalized_impulse, rtol=1e-9, atol=1e-9)
     if knee == "locked":
         assert abs(impact.qd[3]) < 1e-12
     else:
@@ -93,9 +93,11 @@ def test_closed_form_generalized_momentum(paper_model, q):
     np.testing.assert_allclose(locked.qd, expected, rtol=1e-10, atol=1e-12)
 
 
-def test_foot_impulse_is_momentum_change(paper_model, paper_parameters):
+@pytest.mark.parametrize("knee", ["free", "locked"])
+def test_foot_impulse_is_momentum_change(paper_model, paper_parameters, knee):
+    """The KKT multiplier Λ equals the change of the body's momentum (COM by finite differences)."""
     q = POSTURES[0]
-    impact = kneelig.post_impact_velocity(paper_model, q, 0.5)
+    impact = kneelig.post_impact_velocity(paper_model, q, 0.5, knee=knee)
     h = 1e-7
     com_velocity = (
         com_position(paper_parameters.segments, q + h * impact.qd)
@@ -113,20 +115,24 @@ def test_zero_height_gives_rest(paper_model):
 
 @pytest.mark.parametrize("q", POSTURES[:3])
 def test_paper_method_is_the_rigid_rotation(paper_model, paper_parameters, q):
-    """The four equations have one solution: the chain rotating rigidly with the equivalent body."""
+    """The four equations' one solution: a rigid rotation about the feet that keeps the
+    falling body's angular momentum about them (checked with the 2-D geometry only)."""
     height = 0.5
     v0 = math.sqrt(2 * G * height)
-    mass = paper_parameters.total_mass
-    points = segment_points(paper_parameters.segments, q)
-    com = com_position(paper_parameters.segments, q)
-    inertia_pivot = sum(
-        s.inertia + s.mass * np.sum(points[f"{s.name}_com"] ** 2) for s in paper_parameters.segments
-    )
-    clockwise_rate = mass * com[0] * v0 / inertia_pivot
     impact = kneelig.post_impact_velocity(paper_model, q, height, method="paper")
-    expected = clockwise_rate * np.array([1.0, -1.0, 1.0, 0.0])
-    np.testing.assert_allclose(impact.qd, expected, rtol=0, atol=1e-6 * abs(clockwise_rate) + 1e-9)
+    rate = impact.qd[0]
+    np.testing.assert_allclose(impact.qd, rate * np.array([1.0, -1.0, 1.0, 0.0]), atol=1e-7)
+    before = paper_parameters.total_mass * com_position(paper_parameters.segments, q)[0] * -v0
+    after = angular_momentum_about_foot(paper_parameters, q, impact.qd)
+    assert after == pytest.approx(before, rel=1e-6)
     assert impact.energy_lost > 0.9 * impact.kinetic_energy_before
+
+
+def test_paper_method_single_taylor_step(paper_model):
+    q0, _ = kneelig.paper_initial_state()
+    one = kneelig.impact.paper_velocity(paper_model, q0, 0.5, taylor_steps=1)
+    converged = kneelig.impact.paper_velocity(paper_model, q0, 0.5)
+    assert np.linalg.norm(one - converged) > 10.0  # one step is far from the fixed point
 
 
 @pytest.mark.parametrize(

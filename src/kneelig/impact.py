@@ -98,8 +98,12 @@ class Impact:
         Joint velocities before the impact (zero: the body falls rigidly), shape (4,).
     foot_velocity_before
         Velocity of the feet (and every point) before the impact, world (X, Y) [m/s].
+    foot_velocity_after
+        Velocity of the feet after the impact, world (X, Y) [m/s]: zero up to rounding (the
+        impact map solves for it; the paper's method assumes it).
     foot_impulse
-        Impulse of the ground on the feet, world (X, Y) [N s], shape (2,).
+        Impulse of the ground on the feet, world (X, Y) [N s], shape (2,): the KKT multiplier
+        Λ of the impact map (for the paper's method, the change of the body's momentum).
     knee_impulse
         Tibiofemoral contact impulse along x [N s] (``knee="locked"``; 0 otherwise).
     kinetic_energy_before, kinetic_energy_after
@@ -115,6 +119,7 @@ class Impact:
     qd: Array
     qd_before: Array
     foot_velocity_before: Array
+    foot_velocity_after: Array
     foot_impulse: Array
     knee_impulse: float
     kinetic_energy_before: float
@@ -187,19 +192,23 @@ def post_impact_velocity(
         raise ParameterError("model", f"must be a LandingModel, got {type(model).__name__}")
     q, height = _check_inputs(q, drop_height, knee, method)
     v0 = math.sqrt(2.0 * model.parameters.gravity * height)  # [m/s]
+    mass = model.total_mass
+    before = np.array([0.0, -v0])
     if method == "paper":
         qd = paper_velocity(model, q, height)
-        knee_impulse = 0.0
+        # the equivalent body pivots about the feet: the ground's impulse is the momentum change
+        foot_after, knee_impulse = np.zeros(2), 0.0
+        foot_impulse = mass * (_com_jacobian(model, q) @ qd - before)
     else:
-        qd, knee_impulse = _impact_map(model, q, v0, locked=knee == "locked")
-    mass = model.total_mass
-    com_velocity_after = _com_jacobian(model, q) @ qd
-    before = np.array([0.0, -v0])
+        qd, foot_after, foot_impulse, knee_impulse = _impact_map(
+            model, q, v0, locked=knee == "locked"
+        )
     return Impact(
         qd=qd,
         qd_before=np.zeros(4),
         foot_velocity_before=before,
-        foot_impulse=mass * (com_velocity_after - before),
+        foot_velocity_after=foot_after,
+        foot_impulse=foot_impulse,
         knee_impulse=knee_impulse,
         kinetic_energy_before=0.5 * mass * v0**2,
         kinetic_energy_after=model.kinetic_energy(q, qd),
@@ -209,7 +218,10 @@ def post_impact_velocity(
     )
 
 
-def _impact_map(model: LandingModel, q: Array, v0: float, *, locked: bool) -> tuple[Array, float]:
+def _impact_map(
+    model: LandingModel, q: Array, v0: float, *, locked: bool
+) -> tuple[Array, Array, Array, float]:
+    """Solve the KKT system: (qd⁺, foot velocity after [m/s], Λ [N s], knee impulse [N s])."""
     floating = floating_base_model(model)
     data = floating.createData()
     configuration = np.concatenate([[0.0, 0.0], T @ q])
@@ -230,8 +242,9 @@ def _impact_map(model: LandingModel, q: Array, v0: float, *, locked: bool) -> tu
     rhs = np.concatenate([mass @ before, np.zeros(n)])
     solution = np.linalg.solve(kkt, rhs)
     after = solution[:6]
+    foot_impulse = solution[6:8]  # Λ, world (x, z) = the sagittal (X, Y)
     knee_impulse = float(solution[8]) if locked else 0.0
-    return np.asarray(T_INV @ after[2:]), knee_impulse
+    return np.asarray(T_INV @ after[2:]), jacobian @ after, foot_impulse, knee_impulse
 
 
 def _com_jacobian(model: LandingModel, q: Array) -> Array:
@@ -251,11 +264,19 @@ def _angular_momentum_row(model: LandingModel, q: Array) -> Array:
 
 
 def paper_velocity(
-    model: LandingModel, q: Array, drop_height: float, *, max_iterations: int = 200
+    model: LandingModel,
+    q: Array,
+    drop_height: float,
+    *,
+    max_iterations: int = 200,
+    taylor_steps: int | None = None,
 ) -> Array:
     """The paper's equivalent-body initial velocities (module docstring, steps 1-5).
 
-    Returns qd0 [rad/s, rad/s, rad/s, m/s], shape (4,).
+    With ``taylor_steps=None`` the first-order expansion is repeated until it converges; an
+    integer stops after that many expansions instead (1: the single Taylor step of a literal
+    reading, whose result depends on the unstated expansion point; kneelig's start is
+    :math:`(v_0/R)(1, 1, 1, 1)`). Returns qd0 [rad/s, rad/s, rad/s, m/s], shape (4,).
     """
     p = model.parameters
     v0 = math.sqrt(2.0 * p.gravity * drop_height)
@@ -274,10 +295,12 @@ def paper_velocity(
     mass_matrix = model.mass_matrix(q)
     estimate = np.full(4, v0 / math.sqrt(float(com @ com)))
     previous_step = math.inf
-    for _ in range(max_iterations):
+    for iteration in range(max_iterations):
         jac = np.vstack([linear_rows, estimate @ mass_matrix])  # J of equation (6)
         f = np.concatenate([linear_rhs, [energy + 0.5 * estimate @ mass_matrix @ estimate]])
         update = np.asarray(np.linalg.lstsq(jac, f, rcond=None)[0])
+        if taylor_steps is not None and iteration + 1 >= taylor_steps:
+            return update
         step = float(np.linalg.norm(update - estimate))
         if step >= previous_step and step <= PAPER_TOLERANCE * float(np.linalg.norm(update)):
             return update  # the step stopped shrinking: rounding noise at the double root

@@ -46,6 +46,12 @@ def test_muscles(value) -> None:
         kneelig.Muscles(damping=np.array(value))
 
 
+def test_muscle_stiffness_must_be_positive() -> None:
+    with pytest.raises(ValueError, match=r"^muscles\.stiffness: every entry must be > 0"):
+        kneelig.Muscles(stiffness=np.array([1800.0, 0.0, 3300.0]))
+    kneelig.Muscles(damping=np.zeros(3))  # undamped muscles are allowed
+
+
 def test_torques_and_gravity() -> None:
     with pytest.raises(ValueError, match=r"^torques\.rate:"):
         kneelig.Torques(rate=5.0)

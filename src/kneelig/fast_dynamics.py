@@ -147,13 +147,13 @@ class FastDynamics:
         q, qd
             Paper coordinates [rad, rad, rad, m] and velocities, float arrays of shape (4,).
         check
-            Raise :class:`~kneelig.errors.ParameterError` if ``q`` or ``qd`` is not finite
+            Raise :class:`~kneelig.errors.ParameterError` if ``t``, ``q`` or ``qd`` is not finite
             (shape and type are the caller's business).
         """
         t1, t2, t3, x = q.tolist()
         w1, w2, w3, v = qd.tolist()
-        if check and not math.isfinite(t1 + t2 + t3 + x + w1 + w2 + w3 + v):
-            _raise_if_not_finite(q, qd)
+        if check and not math.isfinite(t + t1 + t2 + t3 + x + w1 + w2 + w3 + v):
+            _raise_if_not_finite(t, q, qd)
         k1, k2, k3, c1, c2, c3, p1, p2, p3, rate, c_lig = self._constants
         rest_length, toe_end, k_lig, four_e_l, e_l = self._ligament
         decay = math.exp(rate * t)  # e^{bt} [1]
@@ -278,8 +278,10 @@ class FastDynamics:
         return dy
 
 
-def _raise_if_not_finite(q: Array, qd: Array) -> None:
-    """Raise :class:`ParameterError` naming ``q`` or ``qd`` if it holds a NaN or an infinity."""
+def _raise_if_not_finite(t: float, q: Array, qd: Array) -> None:
+    """Raise :class:`ParameterError` naming ``t``, ``q`` or ``qd`` if it is not finite."""
+    if not math.isfinite(t):
+        raise ParameterError("t", f"must be finite, got {t}")
     for name, value in (("q", q), ("qd", qd)):
         if not np.all(np.isfinite(value)):
             raise ParameterError(name, f"must be finite, got {value.tolist()}")

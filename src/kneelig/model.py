@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
+from . import _checks
 from .coordinates import T_INV, T
 from .errors import ParameterError
 from .fast_dynamics import FastDynamics
@@ -35,15 +36,7 @@ Array = NDArray[np.float64]
 
 def check_state(name: str, value: ArrayLike) -> Array:
     """Return ``value`` as a float array of shape (4,), or raise naming ``name``."""
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(name, f"must be 4 real numbers, got {value!r}") from None
-    if array.shape != (4,):
-        raise ParameterError(name, f"must have shape (4,), got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ParameterError(name, f"must be finite, got {array.tolist()}")
-    return array
+    return _checks.vector(name, value, 4)
 
 
 _FLOAT64 = np.dtype(np.float64)
@@ -133,7 +126,8 @@ class LandingModel:
 
         Units [N m, N m, N m, N]; the sum of :attr:`force_elements`.
         """
-        return self._generalized_forces(float(t), check_state("q", q), check_state("qd", qd))
+        time = _checks.finite("t", t)
+        return self._generalized_forces(time, check_state("q", q), check_state("qd", qd))
 
     def _generalized_forces(self, t: float, q: Array, qd: Array) -> Array:
         force = np.zeros(4)
@@ -157,8 +151,10 @@ class LandingModel:
             q = check_state("q", q)
         if type(qd) is not np.ndarray or qd.shape != (4,) or qd.dtype is not _FLOAT64:
             qd = check_state("qd", qd)
+        if type(t) is not float:
+            t = _checks.finite("t", t)
         # the quick exits above leave finiteness to the check in FastDynamics
-        return self._fast.accelerations(float(t), q, qd, check=True)
+        return self._fast.accelerations(t, q, qd, check=True)
 
     def _accelerations(self, t: float, q: Array, qd: Array) -> Array:
         """:meth:`accelerations` without the input checks (the integrator's inner loop)."""

@@ -37,7 +37,8 @@ class Muscles(ForceElement):
     Attributes
     ----------
     stiffness
-        :math:`k_i` [N m/rad], shape (3,), each >= 0.
+        :math:`k_i` [N m/rad], shape (3,), each > 0 (a muscle without stiffness cannot
+        restore the posture).
     damping
         :math:`c_i` [N m s/rad], shape (3,), each >= 0.
     """
@@ -49,7 +50,7 @@ class Muscles(ForceElement):
         object.__setattr__(
             self,
             "stiffness",
-            _checks.vector("muscles.stiffness", self.stiffness, 3, sign="non_negative"),
+            _checks.vector("muscles.stiffness", self.stiffness, 3, sign="positive"),
         )
         object.__setattr__(
             self, "damping", _checks.vector("muscles.damping", self.damping, 3, sign="non_negative")

@@ -35,3 +35,10 @@ def random_states(count: int, seed: int) -> list[tuple[float, np.ndarray, np.nda
         qd = np.concatenate([rng.uniform(-30.0, 30.0, 3), rng.uniform(-5.0, 5.0, 1)])
         states.append((float(rng.uniform(0.0, 0.1)), q, qd))
     return states
+
+
+class BreaksDown(kneelig.LandingModel):
+    """A model whose dynamics return NaN after 50 ms: the solver cannot continue."""
+
+    def _accelerations(self, t, q, qd):
+        return np.full(4, np.nan) if t > 0.05 else super()._accelerations(t, q, qd)

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import kneelig
 from kneelig.cli import main
 from kneelig.contact import DRAINED, IMPACT, BoneContact, elastic_foundation_stiffness
+from kneelig.coordinates import T
+from kneelig.impact import floating_base_model
 
 E4 = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -70,13 +73,35 @@ def test_energy_balance_with_contact(contact_landing) -> None:
     assert np.max(e.contact_elastic) > 0.0
 
 
-def test_ground_reaction_impulse_is_momentum_change(contact_landing) -> None:
-    """∫ F dt = m Δv_COM - m g t over the landing (trapezoid on a 50 µs grid)."""
+def test_ground_reaction_equals_floating_base_rnea(contact_landing) -> None:
+    """F is the force the floating base's x and z joints need for the motion (RNEA)."""
     r = contact_landing
-    p = r.model.parameters
+    floating = floating_base_model(r.model)
+    data = floating.createData()
+    qdd = r.accelerations()
+    expected = np.array(
+        [
+            pin.rnea(
+                floating,
+                data,
+                np.r_[0.0, 0.0, T @ q],
+                np.r_[0.0, 0.0, T @ qd],
+                np.r_[0.0, 0.0, T @ a],
+            )[:2]
+            for q, qd, a in zip(r.q, r.qd, qdd, strict=True)
+        ]
+    )
     grf = r.ground_reaction()
     assert grf.shape == (r.t.size, 2)
-    i0, i1 = 4000, r.t.size - 1  # from 0.2 s: past the sharpest transient
+    np.testing.assert_allclose(grf, expected, rtol=1e-9, atol=1e-9 * np.max(np.abs(expected)))
+
+
+def test_ground_reaction_impulse_is_momentum_change() -> None:
+    """∫ F dt over the whole landing = m Δv_COM + m g t (trapezoid on a 5 µs grid)."""
+    model = kneelig.LandingModel(kneelig.Parameters.paper(bone_contact=True))
+    times = np.linspace(0.0, 0.4, 80_001)
+    r = kneelig.simulate_landing(model, 0.5, t_end=0.4, t_eval=times, rtol=1e-10, atol=1e-11)
+    p = model.parameters
     h = 1e-7
     v_com = [
         (
@@ -84,15 +109,17 @@ def test_ground_reaction_impulse_is_momentum_change(contact_landing) -> None:
             - kneelig.coordinates.com_position(p.segments, r.q[i] - h * r.qd[i])
         )
         / (2 * h)
-        for i in (i0, i1)
+        for i in (0, -1)
     ]
-    duration = r.t[i1] - r.t[i0]
-    expected = (
-        p.total_mass * (v_com[1] - v_com[0]) + p.total_mass * np.array([0.0, p.gravity]) * duration
-    )
-    impulse = np.trapezoid(grf[i0 : i1 + 1], r.t[i0 : i1 + 1], axis=0)
-    np.testing.assert_allclose(impulse, expected, rtol=1e-4, atol=1e-3)
-    # standing still at the end: the vertical GRF is close to body weight
+    weight = p.total_mass * np.array([0.0, p.gravity])
+    expected = p.total_mass * (v_com[1] - v_com[0]) + weight * r.t[-1]
+    impulse = np.trapezoid(r.ground_reaction(), r.t, axis=0)
+    np.testing.assert_allclose(impulse, expected, rtol=1e-4, atol=1e-3 * np.linalg.norm(expected))
+
+
+def test_standing_still_at_the_end(contact_landing) -> None:
+    p = contact_landing.model.parameters
+    grf = contact_landing.ground_reaction()
     assert grf[-1, 1] == pytest.approx(p.total_mass * p.gravity, rel=0.05)
 
 
@@ -120,3 +147,8 @@ def test_cli_landing_from_height(tmp_path, capsys) -> None:
 def test_cli_rejects_bad_height(capsys) -> None:
     assert main(["simulate", "--height", "-1"]) == 2
     assert "drop_height: must be >= 0" in capsys.readouterr().err
+
+
+def test_cli_landing_options_need_a_height(capsys) -> None:
+    assert main(["simulate", "--knee", "locked"]) == 2
+    assert "height:" in capsys.readouterr().err

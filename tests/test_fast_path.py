@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import kneelig
-from conftest import random_states
+from conftest import BreaksDown, random_states
 from kneelig.fast_dynamics import FastDynamics
 from kneelig.forces import ForceElement
 from kneelig.simulation import _classic_rk4, state_derivative
@@ -258,11 +258,6 @@ def test_odeint_output_times_after_zero() -> None:
     )
     assert result.t.tolist() == [0.05, 0.1]
     np.testing.assert_allclose(result.q, full.q[1:], rtol=0, atol=1e-7)
-
-
-class BreaksDown(kneelig.LandingModel):
-    def _accelerations(self, t, q, qd):
-        return np.full(4, np.nan) if t > 0.05 else super()._accelerations(t, q, qd)
 
 
 def test_odeint_failure_raises() -> None:

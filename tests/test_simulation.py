@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import kneelig
+from conftest import BreaksDown
 from kneelig.simulation import SOLVE_IVP_METHODS
 
 
@@ -88,13 +89,6 @@ def test_failed_integration_raises() -> None:
     with pytest.raises(kneelig.IntegrationError, match="integration failed at t =") as info:
         kneelig.simulate(model, q0, qd0, t_end=0.2, method="RK4", step=1e-3)
     assert 0.0 < info.value.t_failed < 0.2
-
-
-class BreaksDown(kneelig.LandingModel):
-    """A model whose dynamics return NaN after 50 ms: the solver cannot continue."""
-
-    def _accelerations(self, t, q, qd):
-        return np.full(4, np.nan) if t > 0.05 else super()._accelerations(t, q, qd)
 
 
 @pytest.mark.parametrize("method", ["RK45", "DOP853", "LSODA"])

@@ -112,3 +112,29 @@ def test_com_accelerations_shapes(paper_model) -> None:
         paper_model.com_accelerations(good, good, np.zeros((3, 3)))
     with pytest.raises(ValueError, match=r"^q:"):
         paper_model.com_accelerations(np.full((3, 4), np.nan), good, good)
+
+
+def test_parameters_types() -> None:
+    p = kneelig.Parameters.paper()
+    with pytest.raises(ValueError, match=r"^segments:"):
+        kneelig.Parameters(segments=None)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=r"^segments:"):
+        kneelig.Parameters(segments=list(p.segments))  # type: ignore[arg-type]
+    for name in ("muscles", "ligament", "torques"):
+        with pytest.raises(ValueError, match=rf"^{name}:"):
+            kneelig.Parameters(segments=p.segments, **{name: {"stiffness": 1.0}})
+
+
+@pytest.mark.parametrize("t", [math.nan, math.inf, "soon"])
+def test_time_argument(paper_model, t) -> None:
+    q, qd = np.zeros(4), np.zeros(4)
+    with pytest.raises(ValueError, match=r"^t:"):
+        paper_model.accelerations(t, q, qd)
+    with pytest.raises(ValueError, match=r"^t:"):
+        paper_model.generalized_forces(t, q, qd)
+
+
+def test_t_eval_not_numbers(paper_model) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(ValueError, match=r"^t_eval:"):
+        kneelig.simulate(paper_model, q0, qd0, t_eval=["a", "b"])

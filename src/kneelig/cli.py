@@ -43,6 +43,13 @@ def simulate_cli_landing(
     """
     model = LandingModel(Parameters.paper(bone_contact=bone_contact))
     if height is None:
+        landing = (tuple(float(a) for a in posture_deg), knee, initial_velocity)
+        if landing != (PAPER_POSTURE_DEG, "free", "impulse"):
+            raise ParameterError(
+                "height",
+                "posture, knee and initial velocity describe a landing from a drop height: "
+                "give --height (without it, the landing is Table II's)",
+            )
         return simulate(model, *paper_initial_state(), **simulate_options)
     if len(posture_deg) != 3:
         raise ParameterError("posture", f"must be 3 angles in degrees, got {list(posture_deg)}")

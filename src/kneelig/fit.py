@@ -129,6 +129,9 @@ def fit(
     weight = _checks.positive("distraction_weight", distraction_weight)
     weights = np.array([1.0, 1.0, 1.0, weight])[: data.shape[1]]
     q0, qd0 = check_state("q0", q0), check_state("qd0", qd0)
+    for name, value in (("parameters", parameters), ("initial", initial)):
+        if value is not None and not isinstance(value, Parameters):
+            raise ParameterError(name, f"must be a kneelig.Parameters, got {type(value).__name__}")
     start = initial if initial is not None else parameters
     x0 = np.concatenate([start.muscles.stiffness, start.muscles.damping])
     if fit_ligament_damping:
@@ -139,12 +142,12 @@ def fit(
     output = times if times[0] == 0.0 else np.concatenate([[0.0], times])
 
     def residuals(log_values: Array) -> Array:
-        candidate = _with(parameters, np.exp(log_values), fit_ligament_damping)
-        model = LandingModel(candidate)
-        try:
+        try:  # a trial outside the valid range (exp overflow) or that fails counts as very bad
+            candidate = _with(parameters, np.exp(log_values), fit_ligament_damping)
+            model = LandingModel(candidate)
             result = simulate(model, q0, qd0, t_end=float(times[-1]), t_eval=output, **options)
-        except IntegrationError:
-            return np.full(data.size, 1e3)  # a failed trial counts as a very bad fit
+        except (IntegrationError, ParameterError):
+            return np.full(data.size, 1e3)
         simulated = result.q[-times.size :, : data.shape[1]]
         return np.asarray(((simulated - data) * weights).ravel())
 

@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from . import _checks
+from . import _checks, coordinates
 from .coordinates import T_INV, T
 from .errors import ParameterError
 from .fast_dynamics import FastDynamics
@@ -87,14 +87,13 @@ class LandingModel:
     @staticmethod
     def to_joint_coordinates(q: ArrayLike, qd: ArrayLike) -> tuple[Array, Array]:
         """Pinocchio's (q_pin, v_pin) = (T q, T qd) for paper coordinates (q, qd)."""
-        q, qd = check_state("q", q), check_state("qd", qd)
-        return T @ q, T @ qd
+        return coordinates.to_joint_coordinates(check_state("q", q), check_state("qd", qd))
 
     @staticmethod
     def from_joint_coordinates(q_pin: ArrayLike, v_pin: ArrayLike) -> tuple[Array, Array]:
         """Paper coordinates (q, qd) = (T⁻¹ q_pin, T⁻¹ v_pin)."""
         q_pin, v_pin = check_state("q_pin", q_pin), check_state("v_pin", v_pin)
-        return T_INV @ q_pin, T_INV @ v_pin
+        return coordinates.from_joint_coordinates(q_pin, v_pin)
 
     # -- equation (5) ------------------------------------------------------------------------
     def mass_matrix(self, q: ArrayLike) -> Array:

@@ -50,11 +50,21 @@ class Parameters:
     bone_contact: BoneContact | None = None
 
     def __post_init__(self) -> None:
-        names = tuple(getattr(s, "name", None) for s in self.segments)
+        segments = self.segments
+        if not isinstance(segments, tuple) or not all(isinstance(s, Segment) for s in segments):
+            raise _checks.ParameterError(
+                "segments", f"must be a tuple of three Segments, got {segments!r}"
+            )
+        names = tuple(s.name for s in segments)
         if names != ("shank", "thigh", "trunk"):
             raise _checks.ParameterError(
                 "segments", f"must be three Segments named (shank, thigh, trunk), got {names}"
             )
+        for name, kind in (("muscles", Muscles), ("ligament", Ligament), ("torques", Torques)):
+            if not isinstance(getattr(self, name), kind):
+                raise _checks.ParameterError(
+                    name, f"must be a kneelig.{kind.__name__}, got {getattr(self, name)!r}"
+                )
         object.__setattr__(self, "gravity", _checks.positive("gravity", self.gravity))
         if self.bone_contact is not None and not isinstance(self.bone_contact, BoneContact):
             raise _checks.ParameterError(

@@ -55,7 +55,12 @@ def stick_figures(result: SimulationResult, times: Sequence[float] = (0.0, 0.5, 
     ``times`` must be non-empty and within the result's time span.
     """
     times = tuple(float(time) for time in times)
-    if not times or min(times) < result.t[0] or max(times) > result.t[-1]:
+    if (
+        not times
+        or not all(np.isfinite(times))
+        or min(times) < result.t[0]
+        or max(times) > result.t[-1]
+    ):
         raise ParameterError(
             "times",
             f"must be 1 or more times in [{result.t[0]:g}, {result.t[-1]:g}] s, got {times}",

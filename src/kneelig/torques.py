@@ -54,10 +54,6 @@ class Torques(ForceElement):
         r"""Torques :math:`\tau_0 e^{b t}` [N m] at time ``t`` [s], shape (3,)."""
         return self.peak * math.exp(self.rate * t)
 
-    def torque_history(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Torques at each time of ``t`` [s], shape (N, 3) [N m]."""
-        return np.exp(self.rate * np.asarray(t, dtype=float))[:, None] * self.peak
-
     def generalized_force(
         self, t: float, q: NDArray[np.float64], qd: NDArray[np.float64]
     ) -> NDArray[np.float64]:

@@ -15,10 +15,10 @@ between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured
 5 500 for DOP853, 6 000 for RK45, 3 600 for BDF and 10 500 for Radau) and the least time.
 ``solve_ivp`` steps it from Python, though, at about 5 µs of driver overhead per evaluation
 (half of it building the interpolant for the output times), more than the evaluation itself
-(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 2.6 ×
+(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 3 ×
 its evaluations. ``"odeint"`` runs the same ODEPACK LSODA through
 :func:`scipy.integrate.odeint`, whose stepping loop is Fortran: about as many evaluations, the
-same accuracy, about 1.2 ×. It is offered as an option, not the default, because kneelig's
+same accuracy, about 1.2 ×, some 2.5 times faster. It is offered as an option, not the default, because kneelig's
 design integrates with ``solve_ivp``.
 """
 
@@ -240,7 +240,7 @@ def simulate(
         Final time [s], > 0.
     method
         One of :data:`METHODS`: a ``solve_ivp`` method (default ``"LSODA"``), ``"odeint"``
-        (the same ODEPACK LSODA with its Fortran driver, about twice as fast here) or ``"RK4"``
+        (the same ODEPACK LSODA with its Fortran driver, about 2.5 times as fast here) or ``"RK4"``
         for the paper's fixed-step classic Runge-Kutta.
     rtol, atol
         Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.

@@ -18,8 +18,8 @@ between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured
 (about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 3 ×
 its evaluations. ``"odeint"`` runs the same ODEPACK LSODA through
 :func:`scipy.integrate.odeint`, whose stepping loop is Fortran: about as many evaluations, the
-same accuracy, about 1.2 ×, some 2.5 times faster. It is offered as an option, not the default, because kneelig's
-design integrates with ``solve_ivp``.
+same accuracy, about 1.2 ×, some 2.5 times faster. It is offered as an option, not the
+default, because kneelig's design integrates with ``solve_ivp``.
 """
 
 from __future__ import annotations

@@ -36,3 +36,29 @@ def test_readme_initial_velocity_table_matches_script() -> None:
     )
     assert block, "README lost its initial-velocity table"
     assert block.group(1) == module.comparison_table()
+
+
+def test_readme_landing_numbers() -> None:
+    """The prose numbers of the README's landing-from-a-height section come from these runs."""
+    import numpy as np
+
+    import kneelig
+
+    text = " ".join(README.read_text().split())
+    model = kneelig.LandingModel(kneelig.Parameters.paper(bone_contact=True))
+    body_weight = model.total_mass * model.parameters.gravity
+    landing = kneelig.simulate_landing(model, 0.5)
+    grf = landing.ground_reaction()[:, 1] / body_weight
+    coarse = kneelig.simulate_landing(model, 0.5, t_eval=np.linspace(0.0, 1.0, 1001))
+    coarse_peak = np.max(coarse.ground_reaction()[:, 1]) / body_weight
+    assert f"peak strain is {100 * np.max(landing.ligament_strain):.0f} %" in text
+    assert -0.7e-3 < np.min(landing.q[:, 3]) < 0.0 and "below 0.7 mm" in text
+    peak_time_ms = 1e3 * landing.t[np.argmax(grf)]
+    assert f"peaks at {np.max(grf):.1f} BW {peak_time_ms:.1f} ms after the impact" in text
+    assert f"a 1 ms grid reads {coarse_peak:.1f} BW" in text
+    q0, qd0 = kneelig.paper_initial_state()
+    table_ii = kneelig.simulate(model, q0, qd0)
+    compression_mm = -1e3 * np.min(table_ii.q[:, 3])
+    assert f"compression at {compression_mm:.2f} mm" in text
+    off = np.max(np.abs(np.rad2deg(table_ii.q[-1, :3])))
+    assert f"ends {off:.1f}° from upright" in text

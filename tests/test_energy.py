@@ -60,3 +60,13 @@ def test_energy_account_follows_the_model_elements() -> None:
     assert np.all(e.muscle_elastic == 0.0) and np.max(e.other_elastic) > 0.0
     scale = np.max(np.abs(e.kinetic)) + np.max(np.abs(e.torque_work))
     assert np.max(np.abs(e.total - e.total[0])) <= 1e-6 * scale
+
+
+def test_energy_account_keeps_the_integrated_elements() -> None:
+    model = kneelig.LandingModel(kneelig.Parameters.paper())
+    q0, qd0 = kneelig.paper_initial_state()
+    result = kneelig.simulate(model, q0, qd0, t_end=0.1)
+    before = result.energies.total.copy()
+    model.force_elements = (model.parameters.ligament,)  # changed after the simulation
+    fresh = dataclasses.replace(result)  # a new result object: energies recomputed
+    np.testing.assert_array_equal(fresh.energies.total, before)

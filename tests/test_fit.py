@@ -74,3 +74,13 @@ def test_bad_fit_input(synthetic) -> None:
         fit(t, noisy[:, :2], q0, qd0, truth)
     with pytest.raises(kneelig.ParameterError, match=r"^t:"):
         fit(t[::-1], noisy, q0, qd0, truth)
+
+
+def test_bad_simulate_options_raise_not_a_false_success(synthetic) -> None:
+    truth, t, noisy, q0, qd0, _ = synthetic
+    with pytest.raises(kneelig.ParameterError, match=r"^method:"):
+        fit(t, noisy, q0, qd0, truth, method="Euler")
+    with pytest.raises(kneelig.ParameterError, match=r"^rtol:"):
+        fit(t, noisy, q0, qd0, truth, rtol=-1.0)
+    with pytest.raises(kneelig.ParameterError, match=r"^t_eval:"):
+        fit(t, noisy, q0, qd0, truth, t_eval=t)

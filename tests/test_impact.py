@@ -165,3 +165,17 @@ def test_simulate_landing_end_to_end(paper_model):
     np.testing.assert_allclose(result.qd[0], result.impact.qd)
     assert result.recovered
     assert "impact from H = 0.5 m" in result.summary()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"taylor_steps": 0}, "taylor_steps"),
+        ({"taylor_steps": 1.5}, "taylor_steps"),
+        ({"drop_height": -0.5}, "drop_height"),
+    ],
+)
+def test_paper_velocity_checks_its_input(paper_model, kwargs, name):
+    arguments = {"drop_height": 0.5, **kwargs}
+    with pytest.raises(kneelig.ParameterError, match=rf"^{name}:"):
+        kneelig.impact.paper_velocity(paper_model, POSTURES[0], **arguments)

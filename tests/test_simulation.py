@@ -98,3 +98,21 @@ def test_solver_failure_raises(method) -> None:
     with pytest.raises(kneelig.IntegrationError, match=method) as info:
         kneelig.simulate(model, q0, qd0, t_end=0.2, method=method)
     assert 0.04 < info.value.t_failed <= 0.2
+
+
+class Overflows(kneelig.LandingModel):
+    """A model whose dynamics overflow Python floats after 50 ms (a diverging state)."""
+
+    def _accelerations(self, t, q, qd):
+        if t > 0.05:
+            raise OverflowError("(34, 'Numerical result out of range')")
+        return super()._accelerations(t, q, qd)
+
+
+@pytest.mark.parametrize("method", kneelig.METHODS)
+def test_overflow_fails_promptly_for_every_method(method) -> None:
+    model = Overflows(kneelig.Parameters.paper())
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match="diverged") as info:
+        kneelig.simulate(model, q0, qd0, t_end=0.2, method=method, step=1e-4)
+    assert 0.05 < info.value.t_failed <= 0.2

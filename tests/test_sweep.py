@@ -384,3 +384,18 @@ def test_dask_worker_killed_mid_sweep(cluster, base) -> None:
     assert not thread.is_alive()
     assert 1 <= at_kill < 20, "the worker must die while landings are still running"
     pd.testing.assert_frame_equal(outcome["frame"], reference)
+
+
+@pytest.mark.parametrize("cut", [10, 30, 60, -30, -1])
+def test_resume_drops_a_torn_last_row(base, serial, tmp_path, cut) -> None:
+    """A sweep killed while writing a row leaves a torn last line; resume recomputes that row."""
+    output = tmp_path / "sweep.csv"
+    cases = expand_grid(GRID)
+    sweep(base, cases[:3], processes=1, output=output, **FAST)
+    text = output.read_text()
+    last_start = text.rstrip("\n").rfind("\n") + 1
+    end = last_start + cut if cut > 0 else len(text) + cut - 1
+    output.write_text(text[:end])  # no final newline: the row was being written
+    resumed = sweep(base, GRID, processes=1, output=output, resume=True, **FAST)
+    pd.testing.assert_frame_equal(resumed, serial)
+    assert len(pd.read_csv(output)) == len(serial)

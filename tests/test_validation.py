@@ -138,3 +138,8 @@ def test_t_eval_not_numbers(paper_model) -> None:
     q0, qd0 = kneelig.paper_initial_state()
     with pytest.raises(ValueError, match=r"^t_eval:"):
         kneelig.simulate(paper_model, q0, qd0, t_eval=["a", "b"])
+
+
+def test_com_accelerations_need_equal_lengths(paper_model) -> None:
+    with pytest.raises(ValueError, match=r"^qd:"):
+        paper_model.com_accelerations(np.zeros((3, 4)), np.zeros((4, 4)), np.zeros((3, 4)))

@@ -38,6 +38,13 @@ from .simulation import simulate
 
 Array = NDArray[np.float64]
 
+FAILED_TRIAL = 1e3
+"""Residual [rad] that a trial which fails to simulate gets, so that the search turns away."""
+
+SEARCH_RANGE = 5.0
+"""Half-width of the search box in log space: each parameter stays within e^±5 (×/÷ 148) of
+its start, so that the search cannot wander into stiffnesses the integrator grinds on."""
+
 
 @dataclass(frozen=True, eq=False)
 class FitResult:
@@ -138,20 +145,36 @@ def fit(
         x0 = np.append(x0, start.ligament.damping)
     if np.any(x0 <= 0):
         raise ParameterError("initial", "the starting values must all be > 0 to fit their logs")
+    for key in ("t_end", "t_eval"):
+        if key in simulate_options:
+            raise ParameterError(key, "is set by fit from the observation times t")
     options = {"rtol": 1e-10, "atol": 1e-11, **simulate_options}
     output = times if times[0] == 0.0 else np.concatenate([[0.0], times])
 
-    def residuals(log_values: Array) -> Array:
-        try:  # a trial outside the valid range (exp overflow) or that fails counts as very bad
-            candidate = _with(parameters, np.exp(log_values), fit_ligament_damping)
-            model = LandingModel(candidate)
-            result = simulate(model, q0, qd0, t_end=float(times[-1]), t_eval=output, **options)
-        except (IntegrationError, ParameterError):
-            return np.full(data.size, 1e3)
+    def simulated_residuals(log_values: Array) -> Array:
+        candidate = _with(parameters, np.exp(log_values), fit_ligament_damping)
+        result = simulate(
+            LandingModel(candidate), q0, qd0, t_end=float(times[-1]), t_eval=output, **options
+        )
         simulated = result.q[-times.size :, : data.shape[1]]
         return np.asarray(((simulated - data) * weights).ravel())
 
-    solution = least_squares(residuals, np.log(x0), method="trf", x_scale=1.0, diff_step=1e-6)
+    def residuals(log_values: Array) -> Array:
+        try:  # a trial out of the valid range (exp overflow) or that fails counts as very bad
+            return simulated_residuals(log_values)
+        except (IntegrationError, ParameterError):
+            return np.full(data.size, FAILED_TRIAL)
+
+    start_log = np.log(x0)
+    simulated_residuals(start_log)  # bad options or a start that fails raise here, by name
+    solution = least_squares(
+        residuals,
+        start_log,
+        method="trf",
+        x_scale=1.0,
+        diff_step=1e-6,
+        bounds=(start_log - SEARCH_RANGE, start_log + SEARCH_RANGE),
+    )
     values = np.exp(solution.x)
     return FitResult(
         parameters=_with(parameters, values, fit_ligament_damping),
@@ -159,7 +182,7 @@ def fit(
         damping=values[3:6],
         ligament_damping=float(values[6]) if fit_ligament_damping else None,
         residual_rms=float(np.sqrt(np.mean(solution.fun**2))),
-        success=bool(solution.success),
+        success=bool(solution.success) and not np.any(solution.fun == FAILED_TRIAL),
         message=str(solution.message),
         nfev=int(solution.nfev),
     )

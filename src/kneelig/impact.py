@@ -274,10 +274,21 @@ def paper_velocity(
     """The paper's equivalent-body initial velocities (module docstring, steps 1-5).
 
     With ``taylor_steps=None`` the first-order expansion is repeated until it converges; an
-    integer stops after that many expansions instead (1: the single Taylor step of a literal
-    reading, whose result depends on the unstated expansion point; kneelig's start is
-    :math:`(v_0/R)(1, 1, 1, 1)`). Returns qd0 [rad/s, rad/s, rad/s, m/s], shape (4,).
+    integer n >= 1 stops after n expansions (or earlier, once converged): 1 is the single
+    Taylor step of a literal reading, whose result depends on the unstated expansion point
+    (kneelig's start is :math:`(v_0/R)(1, 1, 1, 1)`). ``q`` [rad, rad, rad, m] and
+    ``drop_height`` [m] as in :func:`post_impact_velocity`. Returns qd0 [rad/s, rad/s, rad/s,
+    m/s], shape (4,).
     """
+    if not isinstance(model, LandingModel):
+        raise ParameterError("model", f"must be a LandingModel, got {type(model).__name__}")
+    q, drop_height = _check_inputs(q, drop_height, "free", "paper")
+    if taylor_steps is not None and (
+        isinstance(taylor_steps, bool) or not isinstance(taylor_steps, int) or taylor_steps < 1
+    ):
+        raise ParameterError(
+            "taylor_steps", f"must be None or an integer >= 1, got {taylor_steps!r}"
+        )
     p = model.parameters
     v0 = math.sqrt(2.0 * p.gravity * drop_height)
     mass = p.total_mass

@@ -203,9 +203,12 @@ class LandingModel:
     def com_accelerations(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
         """COM accelerations (Ẍ, Ÿ) [m/s²] along a trajectory: inputs (N, 4), result (N, 2)."""
         arrays = [np.asarray(a, dtype=float) for a in (q, qd, qdd)]
+        rows = arrays[0].shape[0] if arrays[0].ndim == 2 else -1
         for name, array in zip(("q", "qd", "qdd"), arrays, strict=True):
-            if array.ndim != 2 or array.shape[1] != 4 or not np.all(np.isfinite(array)):
-                raise ParameterError(name, f"must be finite, of shape (N, 4); got {array.shape}")
+            if array.shape != (rows, 4) or not np.all(np.isfinite(array)):
+                raise ParameterError(
+                    name, f"must be finite, of shape (N, 4) with N equal for all; got {array.shape}"
+                )
         q_pin, v_pin, a_pin = (np.ascontiguousarray(a @ T.T) for a in arrays)
         result = np.empty((q_pin.shape[0], 2))
         for i in range(q_pin.shape[0]):

@@ -128,9 +128,12 @@ def energies(result: SimulationResult) -> Figure:
         (e.muscle_elastic, "muscle elastic"),
         (e.ligament_elastic, "ligament elastic"),
         (e.contact_elastic, "bone-contact elastic"),
-        (e.torque_work, "work of active torques"),
+        (e.other_elastic, "other elements, elastic"),
+        (e.torque_work, "work of active sources"),
         (e.dissipated, "dissipated by dampers"),
     ):
+        if label.startswith(("bone-contact", "other")) and not np.any(values):
+            continue  # an element the model does not have
         ax.plot(result.t, values, label=label)
     ax.set_ylabel("energy [J]")
     ax.legend(fontsize=8)

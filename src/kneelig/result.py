@@ -15,6 +15,7 @@ from .ligament import Ligament
 from .muscles import Muscles
 
 if TYPE_CHECKING:
+    from .forces import ForceElement
     from .impact import Impact
     from .model import LandingModel
 
@@ -89,6 +90,9 @@ class SimulationResult:
     impact
         The landing impact that gave the initial velocities, when the simulation started from
         a drop height (:func:`kneelig.simulate_landing`); None otherwise.
+    force_elements
+        The model's force elements when it was integrated (the energy account sums these,
+        even if ``model.force_elements`` is changed later); empty means the model's current.
     """
 
     model: LandingModel
@@ -102,6 +106,7 @@ class SimulationResult:
     message: str
     nfev: int
     impact: Impact | None = None
+    force_elements: tuple[ForceElement, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -171,7 +176,7 @@ class SimulationResult:
             [self.model.kinetic_energy(q, qd) for q, qd in zip(self.q, self.qd, strict=True)]
         )
         elastic = {kind: np.zeros(self.t.size) for kind in (Muscles, Ligament, BoneContact, None)}
-        for element in self.model.force_elements:  # what the integrator summed
+        for element in self.force_elements or self.model.force_elements:  # what was integrated
             kind = next(
                 (k for k in (Muscles, Ligament, BoneContact) if isinstance(element, k)), None
             )

@@ -130,26 +130,27 @@ def _odeint(
         )
     message = str(info["message"])
     if message != "Integration successful.":
-        reached = np.asarray(info["tcur"], dtype=float)
-        t_failed = float(reached[reached > 0.0].max()) if np.any(reached > 0.0) else 0.0
+        reached = np.asarray(info["tcur"], dtype=float)  # entries past the failure are garbage
+        valid = reached[(reached > 0.0) & (reached <= grid[-1])]
+        t_failed = float(valid.max()) if valid.size else 0.0
         raise IntegrationError(f"odeint: {message}", t_failed)
     evaluations = int(info["nfe"][-1]) if len(info["nfe"]) else 0
     return (ys if starts_at_zero else ys[1:]), evaluations, message
 
 
-def _overflow_as_infinity(rhs: Callable[[float, Array], Array]) -> Callable[[float, Array], Array]:
-    """``rhs`` returning +inf where Python float arithmetic overflows (a diverging state).
+def _overflow_as_failure(rhs: Callable[[float, Array], Array]) -> Callable[[float, Array], Array]:
+    """``rhs`` that raises :class:`~kneelig.errors.IntegrationError` when the state diverges.
 
-    The fast path computes on Python floats, whose ``**`` raises :class:`OverflowError`
-    instead of returning inf; the integrators then fail as for any non-finite state, with an
-    :class:`~kneelig.errors.IntegrationError`.
+    The fast path computes on Python floats, whose ``**`` raises :class:`OverflowError` rather
+    than returning inf. Handing inf back to the integrators is no cure (``solve_ivp``'s LSODA
+    then keeps retrying without end), so the overflow stops the integration at once.
     """
 
     def guarded(t: float, y: Array) -> Array:
         try:
             return rhs(t, y)
         except OverflowError:
-            return np.full(y.shape, np.inf)
+            raise IntegrationError("the state diverged (floating-point overflow)", t) from None
 
     return guarded
 
@@ -273,7 +274,7 @@ def simulate(
     step = _checks.positive("step", step)
     times = _output_times(t_end, t_eval)
 
-    rhs = _overflow_as_infinity(state_derivative(model))
+    rhs = _overflow_as_failure(state_derivative(model))
     y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
     if method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)
@@ -286,7 +287,7 @@ def simulate(
             rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol
         )
         if solution.status < 0:
-            t_failed = float(solution.t[-1]) if solution.t.size else 0.0
+            t_failed = float(np.asarray(solution.t)[-1]) if len(solution.t) else 0.0
             raise IntegrationError(f"{method}: {solution.message}", t_failed)
         ys, evaluations = solution.y.T, int(solution.nfev)
         status, message = int(solution.status), str(solution.message)
@@ -307,4 +308,5 @@ def simulate(
         status=status,
         message=message,
         nfev=evaluations,
+        force_elements=model.force_elements,
     )

@@ -28,6 +28,7 @@ import csv
 import dataclasses
 import hashlib
 import inspect
+import io
 import itertools
 import json
 import math
@@ -378,7 +379,10 @@ def sweep(
         elif overwrite:
             path.unlink()
         else:
-            raise ParameterError("output", f"{path} exists; pass resume=True or overwrite=True")
+            raise ParameterError(
+                "output",
+                f"{path} exists; pass resume=True or overwrite=True (--resume or --overwrite)",
+            )
     pending = [case for case, cid in zip(cases, ids, strict=True) if cid not in rows]
     done, total = len(cases) - len(pending), len(cases)
     for row in _execute(base_parameters, pending, settings, client, processes):
@@ -535,7 +539,8 @@ def _check_resumable(
         raise ParameterError(
             "resume",
             f"{path} holds another sweep (sweep_id {named}; this one is {this_sweep!r}): the "
-            "base parameters or settings differ; use another output file or overwrite=True",
+            "base parameters or settings differ; use another output file or overwrite=True "
+            "(--overwrite)",
         )
     if header and set(header) != set(columns):
         raise ParameterError(
@@ -585,16 +590,30 @@ def _append_row(path: Path, row: Mapping[str, Any], columns: list[str]) -> None:
 
 
 def _read_rows(path: Path) -> tuple[list[str], dict[str, dict[str, Any]]]:
-    """Header and rows of a (possibly interrupted) sweep file; a torn last line is dropped."""
-    if path.stat().st_size == 0:
-        return [], {}
-    frame = pd.read_csv(path, keep_default_na=False, on_bad_lines="skip", dtype=str)
+    """Header and rows of a (possibly interrupted) sweep file.
+
+    A torn last line (the process died while writing it) is cut from the file, so that the
+    resumed sweep appends after the last whole row and recomputes the torn one.
+    """
+    with path.open(encoding="utf-8", newline="") as handle:
+        text = handle.read()
+    if not text.endswith("\n"):  # killed while writing its last row: drop it from the file
+        text = text[: text.rfind("\n") + 1]
+        with path.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(text)
+    records = list(csv.DictReader(io.StringIO(text)))
+    header = list(records[0].keys()) if records else _header(text)
     rows = {}
-    for record in frame.to_dict("records"):
-        if not record.get("case_id") or len(record) != len(frame.columns):
+    for record in records:
+        if not record.get("case_id") or record.get("status") in ("", None):
             continue
         rows[str(record["case_id"])] = {str(k): _parse(str(k), v) for k, v in record.items()}
-    return [str(c) for c in frame.columns], rows
+    return header, rows
+
+
+def _header(text: str) -> list[str]:
+    first = text.split("\n", 1)[0]
+    return next(csv.reader([first])) if first else []
 
 
 def _parse(key: str, text: Any) -> Any:

@@ -3,7 +3,8 @@
 :func:`sweep` runs one landing from a drop height per grid point and returns a
 :class:`pandas.DataFrame` with one row per landing. It runs on all local cores by default (a
 process pool) or on a Dask cluster when given a ``dask.distributed.Client``. Rows stream to a
-CSV file as they finish, so an interrupted sweep loses nothing, and ``resume=True`` skips the
+CSV file as they finish (:mod:`kneelig.sweep_file`), so an interrupted sweep loses nothing, and
+``resume=True`` skips the
 rows already in the file. Every row carries a ``sweep_id``, a hash of the base parameters and
 the settings (:func:`sweep_id`), and resuming a file written by another sweep raises instead of
 mixing the two; an existing file is replaced only with ``overwrite=True``. A landing that fails
@@ -24,11 +25,9 @@ Grid keys (values in SI units, angles in radians):
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import hashlib
 import inspect
-import io
 import itertools
 import json
 import math
@@ -50,6 +49,7 @@ from .paper import PAPER_DROP_HEIGHT
 from .parameters import Parameters
 from .result import RECOVERY_TOLERANCE, SimulationResult
 from .simulation import METHODS, _output_times, simulate
+from .sweep_file import append_row, check_resumable, read_rows
 
 Case = dict[str, float]
 
@@ -373,8 +373,8 @@ def sweep(
     fieldnames = columns
     if path is not None and path.exists():
         if resume:
-            header, rows = _read_rows(path)
-            _check_resumable(path, header, rows, columns, this_sweep)
+            header, rows = read_rows(path)
+            check_resumable(path, header, rows, columns, this_sweep)
             fieldnames = header or columns
         elif overwrite:
             path.unlink()
@@ -389,7 +389,7 @@ def sweep(
         row["sweep_id"] = this_sweep
         rows[row["case_id"]] = row
         if path is not None:
-            _append_row(path, row, fieldnames)
+            append_row(path, row, fieldnames)
         done += 1
         if progress is not None:
             progress(done, total)
@@ -525,30 +525,6 @@ def _canonical(value: Any) -> Any:
     raise TypeError(f"cannot identify a sweep holding a {type(value).__name__}: {value!r}")
 
 
-def _check_resumable(
-    path: Path,
-    header: list[str],
-    rows: Mapping[str, Mapping[str, Any]],
-    columns: list[str],
-    this_sweep: str,
-) -> None:
-    """Raise unless the rows of ``path`` belong to this sweep and its columns match."""
-    others = sorted({str(row.get("sweep_id", "")) for row in rows.values()} - {this_sweep})
-    if others:
-        named = ", ".join(repr(other) if other else "none" for other in others)
-        raise ParameterError(
-            "resume",
-            f"{path} holds another sweep (sweep_id {named}; this one is {this_sweep!r}): the "
-            "base parameters or settings differ; use another output file or overwrite=True "
-            "(--overwrite)",
-        )
-    if header and set(header) != set(columns):
-        raise ParameterError(
-            "resume",
-            f"{path} has the columns {header}, this grid writes {columns}; use another output file",
-        )
-
-
 def _execute(
     base: Parameters,
     cases: list[Case],
@@ -576,57 +552,3 @@ def _execute(
         futures = [pool.submit(run_case, base, case, settings) for case in cases]
         for future in as_completed(futures):
             yield future.result()
-
-
-def _append_row(path: Path, row: Mapping[str, Any], columns: list[str]) -> None:
-    new = not path.exists() or path.stat().st_size == 0
-    with path.open("a", newline="", encoding="utf-8") as handle:
-        writer = csv.DictWriter(handle, fieldnames=columns, extrasaction="ignore")
-        if new:
-            writer.writeheader()
-        writer.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
-        handle.flush()
-        os.fsync(handle.fileno())
-
-
-def _read_rows(path: Path) -> tuple[list[str], dict[str, dict[str, Any]]]:
-    """Header and rows of a (possibly interrupted) sweep file.
-
-    A torn last line (the process died while writing it) is cut from the file, so that the
-    resumed sweep appends after the last whole row and recomputes the torn one.
-    """
-    with path.open(encoding="utf-8", newline="") as handle:
-        text = handle.read()
-    if not text.endswith("\n"):  # killed while writing its last row: drop it from the file
-        text = text[: text.rfind("\n") + 1]
-        with path.open("w", encoding="utf-8", newline="") as handle:
-            handle.write(text)
-    records = list(csv.DictReader(io.StringIO(text)))
-    header = list(records[0].keys()) if records else _header(text)
-    rows = {}
-    for record in records:
-        if not record.get("case_id") or record.get("status") in ("", None):
-            continue
-        rows[str(record["case_id"])] = {str(k): _parse(str(k), v) for k, v in record.items()}
-    return header, rows
-
-
-def _header(text: str) -> list[str]:
-    first = text.split("\n", 1)[0]
-    return next(csv.reader([first])) if first else []
-
-
-def _parse(key: str, text: Any) -> Any:
-    """The value of column ``key`` from its CSV text.
-
-    ``case_id``, ``sweep_id``, ``message`` and ``error`` are text, ``recovered`` a bool,
-    ``status`` an int; every other column (the grid's keys, the peaks, ``final_theta1..3``,
-    ``final_x``, ``final_dtheta1..3``, ``final_dx``) is a float, NaN when empty.
-    """
-    if key in ("case_id", "sweep_id", "message", "error"):
-        return "" if text is None else str(text)
-    if key == "recovered":
-        return str(text) == "True"
-    if key == "status":
-        return int(float(text))
-    return float(text) if text not in ("", None) else math.nan

@@ -1,0 +1,101 @@
+"""A sweep's results file: rows streamed to CSV as they finish, and read back to resume.
+
+Each row is appended and flushed to disk as soon as its landing finishes (``fsync``), so an
+interrupted sweep loses at most the row being written. :func:`read_rows` cuts such a torn
+last line from the file; :func:`check_resumable` refuses a file that holds another sweep
+(another ``sweep_id``) or other columns.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from .errors import ParameterError
+
+
+def check_resumable(
+    path: Path,
+    header: list[str],
+    rows: Mapping[str, Mapping[str, Any]],
+    columns: list[str],
+    this_sweep: str,
+) -> None:
+    """Raise unless the rows of ``path`` belong to this sweep and its columns match."""
+    others = sorted({str(row.get("sweep_id", "")) for row in rows.values()} - {this_sweep})
+    if others:
+        named = ", ".join(repr(other) if other else "none" for other in others)
+        raise ParameterError(
+            "resume",
+            f"{path} holds another sweep (sweep_id {named}; this one is {this_sweep!r}): the "
+            "base parameters or settings differ; use another output file or overwrite=True "
+            "(--overwrite)",
+        )
+    if header and set(header) != set(columns):
+        raise ParameterError(
+            "resume",
+            f"{path} has the columns {header}, this grid writes {columns}; use another output file",
+        )
+
+
+def append_row(path: Path, row: Mapping[str, Any], columns: list[str]) -> None:
+    """Append ``row`` to the CSV file ``path`` (with a header if new) and flush it to disk.
+
+    Floats are written as ``repr`` so that they read back exactly.
+    """
+    new = not path.exists() or path.stat().st_size == 0
+    with path.open("a", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns, extrasaction="ignore")
+        if new:
+            writer.writeheader()
+        writer.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
+        handle.flush()
+        os.fsync(handle.fileno())
+
+
+def read_rows(path: Path) -> tuple[list[str], dict[str, dict[str, Any]]]:
+    """Header and rows of a (possibly interrupted) sweep file.
+
+    A torn last line (the process died while writing it) is cut from the file, so that the
+    resumed sweep appends after the last whole row and recomputes the torn one.
+    """
+    with path.open(encoding="utf-8", newline="") as handle:
+        text = handle.read()
+    if not text.endswith("\n"):  # killed while writing its last row: drop it from the file
+        text = text[: text.rfind("\n") + 1]
+        with path.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(text)
+    records = list(csv.DictReader(io.StringIO(text)))
+    header = list(records[0].keys()) if records else _header(text)
+    rows = {}
+    for record in records:
+        if not record.get("case_id") or record.get("status") in ("", None):
+            continue
+        rows[str(record["case_id"])] = {str(k): _parse(str(k), v) for k, v in record.items()}
+    return header, rows
+
+
+def _header(text: str) -> list[str]:
+    first = text.split("\n", 1)[0]
+    return next(csv.reader([first])) if first else []
+
+
+def _parse(key: str, text: Any) -> Any:
+    """The value of column ``key`` from its CSV text.
+
+    ``case_id``, ``sweep_id``, ``message`` and ``error`` are text, ``recovered`` a bool,
+    ``status`` an int; every other column (the grid's keys, the peaks, ``final_theta1..3``,
+    ``final_x``, ``final_dtheta1..3``, ``final_dx``) is a float, NaN when empty.
+    """
+    if key in ("case_id", "sweep_id", "message", "error"):
+        return "" if text is None else str(text)
+    if key == "recovered":
+        return str(text) == "True"
+    if key == "status":
+        return int(float(text))
+    return float(text) if text not in ("", None) else math.nan

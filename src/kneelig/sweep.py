@@ -4,10 +4,11 @@
 :class:`pandas.DataFrame` with one row per landing. It runs on all local cores by default (a
 process pool) or on a Dask cluster when given a ``dask.distributed.Client``. Rows stream to a
 CSV file as they finish (:mod:`kneelig.sweep_file`), so an interrupted sweep loses nothing,
-and ``resume=True`` skips the rows already in the file. Every row carries a ``sweep_id``, a hash of the base parameters and
-the settings (:func:`sweep_id`), and resuming a file written by another sweep raises instead of
-mixing the two; an existing file is replaced only with ``overwrite=True``. A landing that fails
-gives a row with its error; it does not stop the sweep. Bad settings raise before anything runs.
+and ``resume=True`` skips the rows already in the file. Every row carries a ``sweep_id``, a
+hash of the base parameters and the settings (:func:`sweep_id`), and resuming a file written
+by another sweep raises instead of mixing the two; an existing file is replaced only with
+``overwrite=True``. A landing that fails gives a row with its error; it does not stop the
+sweep. Bad settings raise before anything runs.
 
 Grid keys (values in SI units, angles in radians):
 

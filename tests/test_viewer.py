@@ -122,6 +122,11 @@ def check_scene(page, name: str) -> None:
     assert counts["late", "ligament slack"] > 50, counts
     assert counts["early", "ligament slack"] < 20, counts
     assert counts["late", "ligament taut"] < 20, counts
+    # the ground reaction arrow (cyan) and the whole-body COM (a black sphere) are drawn
+    for image in (early, late):
+        assert hue_mask(image, viewer.GRF_COLOUR).sum() > 100
+        # near-black pixels below meshcat's black "Open Controls" bar (the top 30 rows)
+        assert (image[30:].max(axis=-1) < 0.15).sum() > 300  # the COM marker
     # the animation moved the segments: their pixels are elsewhere in the two frames
     for segment in ("shank", "thigh", "trunk"):
         rgb = SEGMENTS[segment]

@@ -18,7 +18,7 @@ between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured
 (about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 3 ×
 its evaluations. ``"odeint"`` runs the same ODEPACK LSODA through
 :func:`scipy.integrate.odeint`, whose stepping loop is Fortran: about as many evaluations, the
-same accuracy, about 1.2 ×, some 2.5 times faster. It is offered as an option, not the
+same accuracy, about 1.2 ×, two to 2.5 times faster. It is offered as an option, not the
 default, because kneelig's design integrates with ``solve_ivp``.
 """
 
@@ -241,7 +241,7 @@ def simulate(
         Final time [s], > 0.
     method
         One of :data:`METHODS`: a ``solve_ivp`` method (default ``"LSODA"``), ``"odeint"``
-        (the same ODEPACK LSODA with its Fortran driver, about 2.5 times as fast here) or ``"RK4"``
+        (the same ODEPACK LSODA with its Fortran driver, two to 2.5 times as fast here) or ``"RK4"``
         for the paper's fixed-step classic Runge-Kutta.
     rtol, atol
         Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.

@@ -116,3 +116,19 @@ def test_overflow_fails_promptly_for_every_method(method) -> None:
     with pytest.raises(kneelig.IntegrationError, match="diverged") as info:
         kneelig.simulate(model, q0, qd0, t_end=0.2, method=method, step=1e-4)
     assert 0.05 < info.value.t_failed <= 0.2
+
+
+@pytest.mark.parametrize("method", ["LSODA", "RK45", "odeint"])
+def test_evaluation_cap(paper_model, method) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.IntegrationError, match="max_evaluations = 200"):
+        kneelig.simulate(paper_model, q0, qd0, t_end=0.5, method=method, max_evaluations=200)
+    result = kneelig.simulate(paper_model, q0, qd0, t_end=0.05, method=method, max_evaluations=None)
+    assert result.success
+
+
+@pytest.mark.parametrize("value", [0, -5, 2.5, True])
+def test_evaluation_cap_must_be_a_positive_integer(paper_model, value) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.ParameterError, match=r"^max_evaluations:"):
+        kneelig.simulate(paper_model, q0, qd0, max_evaluations=value)

@@ -189,6 +189,7 @@ def test_bad_grid(base, grid, name) -> None:
         ({"rtol": -1e-6}, "rtol"),
         ({"atol": math.nan}, "atol"),
         ({"t_eval": [0.0, 2.0]}, "t_eval"),
+        ({"max_evaluations": 0}, "max_evaluations"),
         ({"resume": True}, "resume"),
     ],
 )

@@ -54,6 +54,10 @@ DEFAULT_OUTPUT_STEPS = ((2e-3, 1e-5), (50e-3, 1e-4), (math.inf, 1e-3))
 every 1 ms, as (until [s], spacing [s]) pairs. The impact transient is short: after a landing
 from a height the vertical ground reaction peaks about 0.2 ms after the impact, and a 1 ms grid
 reads that peak 7 % low; peaks of a result are the peaks of its samples."""
+DEFAULT_MAX_EVALUATIONS = 5_000_000
+"""The adaptive methods' default cap on right-hand-side evaluations: about 2 000 times what the
+paper's 1-s landing needs, some 30 s of work; it stops a solver grinding on a far too stiff
+problem. RK4 is not capped (its count is 4 t_end / step)."""
 DEFAULT_RK4_STEP = 1e-5
 """The classic RK4's default fixed step [s]."""
 ODEINT_MAX_STEPS = 100_000
@@ -138,15 +142,37 @@ def _odeint(
     return (ys if starts_at_zero else ys[1:]), evaluations, message
 
 
-def _overflow_as_failure(rhs: Callable[[float, Array], Array]) -> Callable[[float, Array], Array]:
-    """``rhs`` that raises :class:`~kneelig.errors.IntegrationError` when the state diverges.
+def check_max_evaluations(value: int | None) -> None:
+    """Raise :class:`~kneelig.errors.ParameterError` unless ``value`` is None or an int >= 1."""
+    if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
+        raise ParameterError("max_evaluations", f"must be None or an integer >= 1, got {value!r}")
+
+
+def _guarded(
+    rhs: Callable[[float, Array], Array], max_evaluations: int | None
+) -> Callable[[float, Array], Array]:
+    """``rhs`` that fails (:class:`~kneelig.errors.IntegrationError`) on overflow or too long.
+
+    It raises when the state diverges or the evaluations exceed ``max_evaluations``.
 
     The fast path computes on Python floats, whose ``**`` raises :class:`OverflowError` rather
     than returning inf. Handing inf back to the integrators is no cure (``solve_ivp``'s LSODA
-    then keeps retrying without end), so the overflow stops the integration at once.
+    then keeps retrying without end), so the overflow stops the integration at once. The
+    evaluation cap stops a solver that grinds on a far too stiff trial (a sweep or a fit can
+    propose one), instead of letting it run for hours.
     """
+    limit = max_evaluations if max_evaluations is not None else math.inf
+    count = 0
 
     def guarded(t: float, y: Array) -> Array:
+        nonlocal count
+        count += 1
+        if count > limit:
+            raise IntegrationError(
+                f"more than max_evaluations = {max_evaluations} right-hand-side evaluations "
+                "(a far too stiff problem? raise max_evaluations to go on)",
+                t,
+            )
         try:
             return rhs(t, y)
         except OverflowError:
@@ -227,6 +253,7 @@ def simulate(
     atol: float = DEFAULT_ATOL,
     t_eval: ArrayLike | None = None,
     step: float = DEFAULT_RK4_STEP,
+    max_evaluations: int | None = DEFAULT_MAX_EVALUATIONS,
 ) -> SimulationResult:
     """Simulate a landing from (q0, qd0) at t = 0 until ``t_end``.
 
@@ -250,6 +277,9 @@ def simulate(
         (every 10 µs for the first 2 ms, every 0.1 ms to 50 ms, then every 1 ms).
     step
         The RK4's largest step [s], > 0 (ignored by the other methods).
+    max_evaluations
+        Cap on the right-hand-side evaluations of the adaptive methods (None: no cap); past
+        it the integration fails with an :class:`~kneelig.errors.IntegrationError`.
 
     Returns
     -------
@@ -274,7 +304,9 @@ def simulate(
     step = _checks.positive("step", step)
     times = _output_times(t_end, t_eval)
 
-    rhs = _overflow_as_failure(state_derivative(model))
+    check_max_evaluations(max_evaluations)
+    cap = None if method == "RK4" else max_evaluations  # RK4's count is fixed by its step
+    rhs = _guarded(state_derivative(model), cap)
     y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
     if method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)

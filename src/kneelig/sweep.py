@@ -48,7 +48,7 @@ from .landing import PAPER_POSTURE, simulate_landing
 from .paper import PAPER_DROP_HEIGHT
 from .parameters import Parameters
 from .result import RECOVERY_TOLERANCE, SimulationResult
-from .simulation import METHODS, _output_times, simulate
+from .simulation import METHODS, _output_times, check_max_evaluations, simulate
 from .sweep_file import append_row, check_resumable, read_rows
 
 Case = dict[str, float]
@@ -422,7 +422,8 @@ def check_settings(
         Duration [s], finite and > 0.
     simulate_options
         Keywords of :func:`kneelig.simulate` (:data:`SIMULATE_OPTIONS`); ``method``, ``rtol``,
-        ``atol``, ``step`` and ``t_eval`` are checked as :func:`kneelig.simulate` checks them.
+        ``atol``, ``step``, ``t_eval`` and ``max_evaluations`` are checked as
+        :func:`kneelig.simulate` checks them.
 
     Returns
     -------
@@ -462,6 +463,8 @@ def check_settings(
             _checks.positive(key, simulate_options[key])
     if simulate_options.get("t_eval") is not None:
         _output_times(t_end, simulate_options["t_eval"])
+    if "max_evaluations" in simulate_options:
+        check_max_evaluations(simulate_options["max_evaluations"])
     return {
         "drop_height": drop_height,
         "posture": tuple(float(a) for a in angles),

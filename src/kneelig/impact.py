@@ -146,17 +146,25 @@ def floating_base_model(model: LandingModel) -> pin.Model:
     return floating
 
 
-def _check_inputs(q: ArrayLike, drop_height: float, knee: str, method: str) -> tuple[Array, float]:
-    q = check_state("q", q)
-    height = _checks.non_negative("drop_height", drop_height)
+def check_impact_options(knee: str, method: str, *, method_name: str = "method") -> None:
+    """Raise :class:`ParameterError` unless ``knee`` and ``method`` are a valid pair.
+
+    ``method_name`` is the argument's name in the caller (``initial_velocity`` elsewhere).
+    """
     if knee not in KNEE_MODES:
         raise ParameterError("knee", f"must be one of {', '.join(KNEE_MODES)}; got {knee!r}")
     if method not in IMPACT_METHODS:
         raise ParameterError(
-            "method", f"must be one of {', '.join(IMPACT_METHODS)}; got {method!r}"
+            method_name, f"must be one of {', '.join(IMPACT_METHODS)}; got {method!r}"
         )
     if method == "paper" and knee != "free":
         raise ParameterError("knee", "the paper's method has no knee option; use knee='free'")
+
+
+def _check_inputs(q: ArrayLike, drop_height: float, knee: str, method: str) -> tuple[Array, float]:
+    q = check_state("q", q)
+    height = _checks.non_negative("drop_height", drop_height)
+    check_impact_options(knee, method)
     return q, height
 
 

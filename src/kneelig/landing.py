@@ -6,7 +6,7 @@ import dataclasses
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from . import _checks
 from .errors import ParameterError
@@ -19,6 +19,14 @@ from .simulation import simulate
 
 PAPER_POSTURE = tuple(float(np.deg2rad(a)) for a in PAPER_POSTURE_DEG)
 """The paper's landing posture (θ1, θ2, θ3) = (30°, 55°, 33°), in [rad]."""
+
+
+def check_posture(posture: ArrayLike) -> NDArray[np.float64]:
+    """Segment angles (θ1, θ2, θ3) [rad], 3 finite values in (-π, π), or a ParameterError."""
+    angles = _checks.vector("posture", posture, 3)
+    if not np.all(np.abs(angles) < np.pi):
+        raise ParameterError("posture", f"angles must lie in (-π, π) rad, got {angles.tolist()}")
+    return angles
 
 
 def simulate_landing(
@@ -61,10 +69,8 @@ def simulate_landing(
     """
     if isinstance(model, Parameters):
         model = LandingModel(model)
-    angles = _checks.vector("posture", posture, 3)
+    angles = check_posture(posture)
     x0 = _checks.finite("distraction", distraction)
-    if not np.all(np.abs(angles) < np.pi):
-        raise ParameterError("posture", f"angles must lie in (-π, π) rad, got {angles.tolist()}")
     q0 = np.array([*angles, x0])
     impact = post_impact_velocity(model, q0, drop_height, knee=knee, method=initial_velocity)
     result = simulate(model, q0, impact.qd, t_end=t_end, **simulate_options)

@@ -142,10 +142,45 @@ def _odeint(
     return (ys if starts_at_zero else ys[1:]), evaluations, message
 
 
-def check_max_evaluations(value: int | None) -> None:
-    """Raise :class:`~kneelig.errors.ParameterError` unless ``value`` is None or an int >= 1."""
-    if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
-        raise ParameterError("max_evaluations", f"must be None or an integer >= 1, got {value!r}")
+def check_integrator_options(
+    t_end: float,
+    *,
+    method: str = DEFAULT_METHOD,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    t_eval: ArrayLike | None = None,
+    step: float = DEFAULT_RK4_STEP,
+    max_evaluations: int | None = DEFAULT_MAX_EVALUATIONS,
+) -> tuple[float, float, float, float, Array]:
+    """Check :func:`simulate`'s integration arguments (same names and defaults).
+
+    Returns
+    -------
+    t_end, rtol, atol, step, times
+        As floats, and the output times [s] (:func:`default_output_times` when ``t_eval`` is
+        None).
+
+    Raises
+    ------
+    ParameterError
+        Naming the first bad argument.
+    """
+    t_end = _checks.positive("t_end", t_end)
+    if method not in METHODS:
+        raise ParameterError("method", f"must be one of {', '.join(METHODS)}; got {method!r}")
+    rtol = _checks.positive("rtol", rtol)
+    atol = _checks.positive("atol", atol)
+    step = _checks.positive("step", step)
+    times = _output_times(t_end, t_eval)
+    if max_evaluations is not None and (
+        isinstance(max_evaluations, bool)
+        or not isinstance(max_evaluations, int)
+        or max_evaluations < 1
+    ):
+        raise ParameterError(
+            "max_evaluations", f"must be None or an integer >= 1, got {max_evaluations!r}"
+        )
+    return t_end, rtol, atol, step, times
 
 
 def _guarded(
@@ -296,15 +331,15 @@ def simulate(
     if not isinstance(model, LandingModel):
         raise ParameterError("model", f"must be a LandingModel, got {type(model).__name__}")
     q0, qd0 = check_state("q0", q0), check_state("qd0", qd0)
-    t_end = _checks.positive("t_end", t_end)
-    if method not in METHODS:
-        raise ParameterError("method", f"must be one of {', '.join(METHODS)}; got {method!r}")
-    rtol = _checks.positive("rtol", rtol)
-    atol = _checks.positive("atol", atol)
-    step = _checks.positive("step", step)
-    times = _output_times(t_end, t_eval)
-
-    check_max_evaluations(max_evaluations)
+    t_end, rtol, atol, step, times = check_integrator_options(
+        t_end,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        step=step,
+        max_evaluations=max_evaluations,
+    )
     cap = None if method == "RK4" else max_evaluations  # RK4's count is fixed by its step
     rhs = _guarded(state_derivative(model), cap)
     y0 = np.concatenate([q0, qd0, [0.0, 0.0]])

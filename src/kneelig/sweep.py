@@ -43,12 +43,12 @@ import pandas as pd
 from . import _checks
 from .anthropometry import WINTER_TABLE, winter_segments
 from .errors import ParameterError
-from .impact import IMPACT_METHODS, KNEE_MODES
-from .landing import PAPER_POSTURE, simulate_landing
+from .impact import check_impact_options
+from .landing import PAPER_POSTURE, check_posture, simulate_landing
 from .paper import PAPER_DROP_HEIGHT
 from .parameters import Parameters
 from .result import RECOVERY_TOLERANCE, SimulationResult
-from .simulation import METHODS, _output_times, check_max_evaluations, simulate
+from .simulation import check_integrator_options, simulate
 from .sweep_file import append_row, check_resumable, read_rows
 
 Case = dict[str, float]
@@ -421,9 +421,9 @@ def check_settings(
     t_end
         Duration [s], finite and > 0.
     simulate_options
-        Keywords of :func:`kneelig.simulate` (:data:`SIMULATE_OPTIONS`); ``method``, ``rtol``,
-        ``atol``, ``step``, ``t_eval`` and ``max_evaluations`` are checked as
-        :func:`kneelig.simulate` checks them.
+        Keywords of :func:`kneelig.simulate` (:data:`SIMULATE_OPTIONS`), checked by
+        :func:`kneelig.simulation.check_integrator_options` as :func:`kneelig.simulate` checks
+        them.
 
     Returns
     -------
@@ -436,35 +436,16 @@ def check_settings(
     ParameterError
         Naming the first bad setting (or the unknown simulate option).
     """
-    if knee not in KNEE_MODES:
-        raise ParameterError("knee", f"must be one of {', '.join(KNEE_MODES)}; got {knee!r}")
-    if initial_velocity not in IMPACT_METHODS:
-        raise ParameterError(
-            "initial_velocity",
-            f"must be one of {', '.join(IMPACT_METHODS)}; got {initial_velocity!r}",
-        )
-    t_end = _checks.positive("t_end", t_end)  # [s]
+    check_impact_options(knee, initial_velocity, method_name="initial_velocity")
     drop_height = _checks.non_negative("drop_height", drop_height)  # [m]
-    angles = _checks.vector("posture", posture, 3)  # [rad]
-    if not np.all(np.abs(angles) < np.pi):
-        raise ParameterError("posture", f"angles must lie in (-π, π) rad, got {angles.tolist()}")
+    angles = check_posture(posture)  # [rad]
     for key in simulate_options:
         if key not in SIMULATE_OPTIONS:
             raise ParameterError(
                 key,
                 f"unknown simulate option; kneelig.simulate accepts {', '.join(SIMULATE_OPTIONS)}",
             )
-    if "method" in simulate_options and simulate_options["method"] not in METHODS:
-        raise ParameterError(
-            "method", f"must be one of {', '.join(METHODS)}; got {simulate_options['method']!r}"
-        )
-    for key in ("rtol", "atol", "step"):
-        if key in simulate_options:
-            _checks.positive(key, simulate_options[key])
-    if simulate_options.get("t_eval") is not None:
-        _output_times(t_end, simulate_options["t_eval"])
-    if "max_evaluations" in simulate_options:
-        check_max_evaluations(simulate_options["max_evaluations"])
+    t_end = check_integrator_options(t_end, **simulate_options)[0]  # [s]
     return {
         "drop_height": drop_height,
         "posture": tuple(float(a) for a in angles),

@@ -115,7 +115,8 @@ def test_overflow_fails_promptly_for_every_method(method) -> None:
     q0, qd0 = kneelig.paper_initial_state()
     with pytest.raises(kneelig.IntegrationError, match="diverged") as info:
         kneelig.simulate(model, q0, qd0, t_end=0.2, method=method, step=1e-4)
-    assert 0.05 < info.value.t_failed <= 0.2
+    # the time reached: that of the failing evaluation, or (LSODA) the end of the last step
+    assert 0.045 < info.value.t_failed <= 0.2
 
 
 @pytest.mark.parametrize("method", ["LSODA", "RK45", "odeint"])

@@ -11,7 +11,8 @@ interquartile range, q75 - q25):
    :data:`kneelig.simulation.METHODS` at rtol 1e-8, atol 1e-9 (RK4 at its default step): wall
    time [ms], right-hand-side evaluations, and the final-state error
    :math:`\max_i |q_i(t_{end}) - q_{ref,i}(t_{end})|` [rad or m] against DOP853 at rtol = atol =
-   1e-13;
+   1e-13; and, for comparison, ``solve_ivp``'s LSODA called directly (:data:`PLAIN_LSODA`),
+   without the lean stepping of :mod:`kneelig.lsoda_stepping` that ``simulate`` uses;
 4. landings per second for a batch of landings from seeded postures near Table II's.
 
 The calls of parts 1 and 2 are timed interleaved (one repeat of each in turn), so that the
@@ -44,12 +45,24 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import scipy
+from numpy.typing import NDArray
+from scipy.integrate import solve_ivp
 
 from .coordinates import T
 from .model import LandingModel
 from .paper import paper_initial_state
 from .parameters import Parameters
-from .simulation import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, METHODS, simulate
+from .simulation import (
+    DEFAULT_ATOL,
+    DEFAULT_METHOD,
+    DEFAULT_RTOL,
+    METHODS,
+    default_output_times,
+    simulate,
+    state_derivative,
+)
+
+Array = NDArray[np.float64]
 
 ACCELERATIONS_TARGET = 2.5
 """Target of ``accelerations`` / bare ``pin.aba`` [1]."""
@@ -132,6 +145,8 @@ class BenchmarkReport:
                 f"{mark}"
             )
         lines += [
+            f"{PLAIN_LSODA}: solve_ivp(method='LSODA', t_eval=...) called directly, without "
+            "kneelig's lean stepping",
             "",
             f"batch: {self.batch_size} landings ({DEFAULT_METHOD}) in {self.batch_seconds:.2f} s"
             f" = {self.landings_per_second:.1f} landings/s (one process)",
@@ -230,6 +245,26 @@ def _call_functions(model: LandingModel) -> dict[str, Callable[[], object]]:
     }
 
 
+PLAIN_LSODA = "LSODA-plain"
+"""The benchmark's name for ``solve_ivp(method="LSODA", t_eval=...)`` called directly, without
+kneelig's lean stepping (:mod:`kneelig.lsoda_stepping`), for comparison."""
+
+
+def _plain_lsoda(model: LandingModel, t_end: float) -> tuple[Array, int]:
+    """The paper's landing by a direct ``solve_ivp`` LSODA call: (final q, evaluations)."""
+    q0, qd0 = paper_initial_state()
+    solution = solve_ivp(
+        state_derivative(model),
+        (0.0, t_end),
+        np.concatenate([q0, qd0, [0.0, 0.0]]),
+        method="LSODA",
+        t_eval=default_output_times(t_end),
+        rtol=DEFAULT_RTOL,
+        atol=DEFAULT_ATOL,
+    )
+    return solution.y[:4, -1], int(solution.nfev)
+
+
 def time_landings(
     model: LandingModel,
     t_end: float,
@@ -238,26 +273,37 @@ def time_landings(
     accelerations_us: float,
     methods: Sequence[str] = METHODS,
 ) -> list[LandingTiming]:
-    """Time the paper's landing with each method; errors against DOP853 at 1e-13."""
+    """Time the paper's landing with each method; errors against DOP853 at 1e-13.
+
+    A last row, :data:`PLAIN_LSODA`, times ``solve_ivp``'s LSODA called directly.
+    """
     q0, qd0 = paper_initial_state()
-    ends = [0.0, t_end]
     reference = simulate(
-        model, q0, qd0, t_end, method="DOP853", rtol=1e-13, atol=1e-13, t_eval=ends
+        model, q0, qd0, t_end, method="DOP853", rtol=1e-13, atol=1e-13, t_eval=[0.0, t_end]
     )
-    results = []
-    for method in methods:
-        simulate(model, q0, qd0, min(t_end, 0.01), method=method)  # warm-up
-        seconds, nfev, error = [], 0, 0.0
-        for _ in range(1 if method == "RK4" else repeats):
-            start = time.perf_counter()
+
+    def landing(method: str) -> Callable[[], tuple[Array, int]]:
+        def run() -> tuple[Array, int]:
             result = simulate(model, q0, qd0, t_end, method=method)
+            return result.q[-1], result.nfev
+
+        return run
+
+    runs = {method: landing(method) for method in methods}
+    runs[PLAIN_LSODA] = lambda: _plain_lsoda(model, t_end)
+    results = []
+    for name, run in runs.items():
+        simulate(model, q0, qd0, min(t_end, 0.01), method=name.removesuffix("-plain"))  # warm-up
+        seconds, nfev, error = [], 0, 0.0
+        for _ in range(1 if name == "RK4" else repeats):
+            start = time.perf_counter()
+            q_end, nfev = run()
             seconds.append(time.perf_counter() - start)
-            nfev = result.nfev
-            error = float(np.max(np.abs(result.q[-1] - reference.q[-1])))
+            error = float(np.max(np.abs(q_end - reference.q[-1])))
         median = statistics.median(seconds)
         results.append(
             LandingTiming(
-                method=method,
+                method=name,
                 t_end=t_end,
                 median_ms=median * 1e3,
                 spread_ms=_spread(seconds) * 1e3,

@@ -13,13 +13,16 @@ between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured
 1-s landing at rtol 1e-8 (``kneelig bench``, ``benchmarks/bench_dynamics.py``): among the
 ``solve_ivp`` methods LSODA needs the fewest right-hand-side evaluations (about 2 700, against
 5 500 for DOP853, 6 000 for RK45, 3 600 for BDF and 10 500 for Radau) and the least time.
-``solve_ivp`` steps it from Python, though, at about 5 µs of driver overhead per evaluation
-(half of it building the interpolant for the output times), more than the evaluation itself
-(about 3.5 µs, :class:`~kneelig.fast_dynamics.FastDynamics`): the landing costs about 3 ×
-its evaluations. ``"odeint"`` runs the same ODEPACK LSODA through
-:func:`scipy.integrate.odeint`, whose stepping loop is Fortran: about as many evaluations, the
-same accuracy, about 1.2 ×, two to 2.5 times faster. It is offered as an option, not the
-default, because kneelig's design integrates with ``solve_ivp``.
+
+``solve_ivp`` steps LSODA from Python, about 1 300 steps for the landing, and its driver costs
+about as much as the evaluations (about 3.5 µs each, :class:`~kneelig.fast_dynamics.FastDynamics`):
+called directly with ``t_eval``, the landing takes about 2.7 × its evaluations. kneelig hands
+``solve_ivp`` a lean subclass of its LSODA (:mod:`kneelig.lsoda_stepping`: no wrappers around
+the right-hand side, the output times read off LSODA's own interpolant in one vectorized pass),
+the same steps and the same outputs to rounding at about 1.9 ×. ``"odeint"`` runs the same
+ODEPACK LSODA through :func:`scipy.integrate.odeint`, whose stepping loop is compiled: about as
+many evaluations, the same accuracy, about 1.2 ×, 1.6 times faster again. It is an option, not
+the default, because kneelig's design integrates with ``solve_ivp``.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import ODEintWarning, odeint, solve_ivp
 
-from . import _checks
+from . import _checks, lsoda_stepping
 from .errors import IntegrationError, ParameterError
 from .model import LandingModel, check_state
 from .result import SimulationResult
@@ -302,9 +305,10 @@ def simulate(
     t_end
         Final time [s], > 0.
     method
-        One of :data:`METHODS`: a ``solve_ivp`` method (default ``"LSODA"``), ``"odeint"``
-        (the same ODEPACK LSODA with its Fortran driver, two to 2.5 times as fast here) or ``"RK4"``
-        for the paper's fixed-step classic Runge-Kutta.
+        One of :data:`METHODS`: a ``solve_ivp`` method (default ``"LSODA"``, stepped lean by
+        :mod:`kneelig.lsoda_stepping`), ``"odeint"`` (the same ODEPACK LSODA with its compiled
+        driver, about 1.6 times as fast again here) or ``"RK4"`` for the paper's fixed-step
+        classic Runge-Kutta.
     rtol, atol
         Relative and absolute tolerances of the ``solve_ivp`` methods and ``"odeint"``, > 0.
     t_eval
@@ -341,9 +345,15 @@ def simulate(
         max_evaluations=max_evaluations,
     )
     cap = None if method == "RK4" else max_evaluations  # RK4's count is fixed by its step
-    rhs = _guarded(state_derivative(model), cap)
     y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
-    if method == "RK4":
+    lean = method == "LSODA" and lsoda_stepping.available()
+    # the lean LSODA checks the cap and the overflow itself, per step
+    rhs = state_derivative(model) if lean else _guarded(state_derivative(model), cap)
+    if lean:
+        ys, evaluations, status, message = lsoda_stepping.integrate(
+            rhs, y0, t_end, times, rtol=rtol, atol=atol, max_evaluations=cap
+        )
+    elif method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)
         status, message = 0, f"classic RK4 with fixed steps <= {step:g} s finished"
     elif method == "odeint":

@@ -1,0 +1,131 @@
+"""The lean solve_ivp LSODA path equals plain ``solve_ivp(method="LSODA", t_eval=...)``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import kneelig
+from kneelig import lsoda_stepping
+from kneelig.simulation import default_output_times, state_derivative
+
+RTOL, ATOL = 1e-8, 1e-9
+
+
+def relative_difference(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.max(np.abs(a - b) / (np.abs(b) + 1.0)))
+
+
+def plain(rhs, y0, t_end, times):
+    solution = solve_ivp(rhs, (0.0, t_end), y0, method="LSODA", t_eval=times, rtol=RTOL, atol=ATOL)
+    assert solution.success
+    return solution.y.T, solution.nfev
+
+
+def lean(rhs, y0, t_end, times, max_evaluations=None):
+    ys, nfev, status, _ = lsoda_stepping.integrate(
+        rhs, y0, t_end, times, rtol=RTOL, atol=ATOL, max_evaluations=max_evaluations
+    )
+    assert status == 0
+    return ys, nfev
+
+
+def test_available_with_the_installed_scipy() -> None:
+    # else simulate falls back to plain solve_ivp and the lean path goes untested
+    assert lsoda_stepping.available()
+
+
+@pytest.fixture(scope="module")
+def landing_rhs(paper_model):
+    q0, qd0 = kneelig.paper_initial_state()
+    return state_derivative(paper_model), np.concatenate([q0, qd0, [0.0, 0.0]])
+
+
+@pytest.mark.parametrize(
+    "times",
+    [
+        default_output_times(1.0),
+        np.linspace(0.0, 1.0, 7),
+        np.array([1e-7, 3e-6, 0.4]),  # inside the first steps; output ends before t_end
+        np.array([0.0, 1.0]),
+    ],
+    ids=["default", "coarse", "sparse", "ends"],
+)
+def test_landing_outputs_equal_plain_solve_ivp(landing_rhs, times) -> None:
+    rhs, y0 = landing_rhs
+    expected, expected_nfev = plain(rhs, y0, 1.0, times)
+    ys, nfev = lean(rhs, y0, 1.0, times)
+    assert nfev == expected_nfev  # the same LSODA steps
+    later = times > 0.0
+    assert relative_difference(ys[later], expected[later]) < 1e-12
+    np.testing.assert_array_equal(ys[~later], np.broadcast_to(y0, ys[~later].shape))
+
+
+def test_the_order_lowering_correction_is_exercised(landing_rhs) -> None:
+    # the paper's landing has outputs on steps after which LSODA lowers its order, where the
+    # Nordsieck array's last column is rescaled; the equality above covers them
+    rhs, y0 = landing_rhs
+    times = default_output_times(1.0)
+    history = lsoda_stepping._History(times=times, max_evaluations=np.inf)
+    solve_ivp(
+        rhs, (0.0, 1.0), y0, method=lsoda_stepping._LeanLSODA, rtol=RTOL, atol=ATOL,
+        history=history,
+    )  # fmt: skip
+    orders = history.orders[: history.kept]
+    step = np.searchsorted(history.step_ends[: history.kept], times, side="left")
+    assert np.count_nonzero(orders[step, 1] < orders[step, 0]) > 10
+    assert history.kept < times.size  # several outputs share a step early on
+
+
+def test_stiff_problem_switches_to_bdf_and_matches() -> None:
+    # a linear stiff system with a known solution: y' = A y, eigenvalues -1 and -1e5
+    a = np.array([[-1.0, 0.0], [1e5 - 1.0, -1e5]])
+    y0 = np.array([1.0, 2.0])
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        return a @ y
+
+    times = np.linspace(0.0, 10.0, 101)
+    expected, _ = plain(rhs, y0, 10.0, times)
+    ys, nfev = lean(rhs, y0, 10.0, times)
+    assert relative_difference(ys[1:], expected[1:]) < 1e-12
+    exact = np.stack([np.exp(-times), np.exp(-times) + np.exp(-1e5 * times)], axis=1)
+    assert np.max(np.abs(ys - exact)) < 1e-6
+    assert nfev < 3000  # a non-stiff method would need ~1e6 evaluations
+
+
+def test_the_callers_initial_state_is_not_changed(landing_rhs) -> None:
+    rhs, y0 = landing_rhs
+    kept = y0.copy()
+    lean(rhs, y0, 0.01, np.linspace(0.0, 0.01, 5))
+    np.testing.assert_array_equal(y0, kept)
+
+
+def test_evaluation_cap(landing_rhs) -> None:
+    rhs, y0 = landing_rhs
+    with pytest.raises(kneelig.IntegrationError, match="max_evaluations = 50") as info:
+        lean(rhs, y0, 1.0, default_output_times(1.0), max_evaluations=50)
+    assert 0.0 < info.value.t_failed < 1.0
+
+
+def test_evaluation_cap_stops_a_blow_up() -> None:
+    # y' = y^2 from 1 reaches inf at t = 1; plain solve_ivp LSODA then grinds without end
+    with (
+        np.errstate(over="ignore"),
+        pytest.raises(kneelig.IntegrationError, match="max_evaluations = 2000") as info,
+    ):
+        lean(lambda t, y: y**2, np.ones(1), 2.0, np.linspace(0.0, 2.0, 11), max_evaluations=2000)
+    assert info.value.t_failed == pytest.approx(1.0, abs=1e-3)
+
+
+def test_simulate_uses_the_lean_path_and_its_fallback_agrees(paper_model, monkeypatch) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    fast = kneelig.simulate(paper_model, q0, qd0, t_end=0.3)
+    monkeypatch.setattr(lsoda_stepping, "available", lambda: False)
+    fallback = kneelig.simulate(paper_model, q0, qd0, t_end=0.3)
+    assert fast.nfev == fallback.nfev and fast.method == fallback.method == "LSODA"
+    for name in ("q", "qd", "torque_work", "dissipated_work"):
+        a, b = getattr(fast, name)[1:], getattr(fallback, name)[1:]
+        assert relative_difference(a, b) < 1e-12, name
+    np.testing.assert_array_equal(fast.q[0], q0)

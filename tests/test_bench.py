@@ -29,7 +29,11 @@ def test_quick_report_has_every_part(quick_report) -> None:
         assert f"LandingModel.{name}" in names
     assert "LandingModel.accelerations" in names
     assert all(c.median_us > 0 and c.spread_us >= 0 for c in quick_report.calls)
-    assert [r.method for r in quick_report.landings] == [*METHODS, benchmark.PLAIN_LSODA]
+    assert [r.method for r in quick_report.landings] == [
+        *METHODS,
+        benchmark.PLAIN_LSODA,
+        benchmark.STEPPED_LSODA,
+    ]
     for landing in quick_report.landings:
         assert landing.nfev > 0 and landing.median_ms > 0
         assert landing.final_error < 1e-5  # every method lands on the reference
@@ -43,7 +47,7 @@ def test_table_and_json(quick_report) -> None:
     assert "pin.aba" in table and "target accelerations" in table and "(default)" in table
     data = json.loads(quick_report.to_json())
     assert data["quick"] is True and data["machine"]["nproc"] >= 1
-    assert len(data["landings"]) == len(METHODS) + 1
+    assert len(data["landings"]) == len(METHODS) + 2
 
 
 def test_cli_bench_quick(tmp_path, capsys) -> None:

@@ -12,7 +12,8 @@ interquartile range, q75 - q25):
    time [ms], right-hand-side evaluations, and the final-state error
    :math:`\max_i |q_i(t_{end}) - q_{ref,i}(t_{end})|` [rad or m] against DOP853 at rtol = atol =
    1e-13; and, for comparison, ``solve_ivp``'s LSODA called directly (:data:`PLAIN_LSODA`),
-   without the lean stepping of :mod:`kneelig.lsoda_stepping` that ``simulate`` uses;
+   without the lean stepping of :mod:`kneelig.lsoda_stepping` that ``simulate`` uses, and a
+   bare loop of SciPy's LSODA steps with no output (:data:`STEPPED_LSODA`);
 4. landings per second for a batch of landings from seeded postures near Table II's.
 
 The calls of parts 1 and 2 are timed interleaved (one repeat of each in turn), so that the
@@ -46,7 +47,7 @@ import numpy as np
 import pinocchio as pin
 import scipy
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp
+from scipy.integrate import LSODA, solve_ivp
 
 from .coordinates import T
 from .model import LandingModel
@@ -146,7 +147,9 @@ class BenchmarkReport:
             )
         lines += [
             f"{PLAIN_LSODA}: solve_ivp(method='LSODA', t_eval=...) called directly, without "
-            "kneelig's lean stepping",
+            "kneelig's lean stepping;",
+            f"{STEPPED_LSODA}: a bare loop of scipy.integrate.LSODA.step(), no output (about the "
+            "least solve_ivp's LSODA can cost)",
             "",
             f"batch: {self.batch_size} landings ({DEFAULT_METHOD}) in {self.batch_seconds:.2f} s"
             f" = {self.landings_per_second:.1f} landings/s (one process)",
@@ -265,6 +268,23 @@ def _plain_lsoda(model: LandingModel, t_end: float) -> tuple[Array, int]:
     return solution.y[:4, -1], int(solution.nfev)
 
 
+STEPPED_LSODA = "LSODA-steps"
+"""The benchmark's name for a bare Python loop of :meth:`scipy.integrate.LSODA.step` with no
+output: about the least that ``solve_ivp``'s LSODA, which runs that loop, can cost."""
+
+
+def _stepped_lsoda(model: LandingModel, t_end: float) -> tuple[Array, int]:
+    """The paper's landing by a bare loop of SciPy's LSODA steps: (final q, evaluations)."""
+    q0, qd0 = paper_initial_state()
+    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    solver = LSODA(state_derivative(model), 0.0, y0, t_end, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL)
+    while solver.status == "running":
+        solver.step()
+    if solver.status != "finished":
+        raise RuntimeError(f"{STEPPED_LSODA}: LSODA failed at t = {solver.t}")
+    return solver.y[:4], int(solver.nfev)
+
+
 def time_landings(
     model: LandingModel,
     t_end: float,
@@ -275,7 +295,8 @@ def time_landings(
 ) -> list[LandingTiming]:
     """Time the paper's landing with each method; errors against DOP853 at 1e-13.
 
-    A last row, :data:`PLAIN_LSODA`, times ``solve_ivp``'s LSODA called directly.
+    Two last rows time ``solve_ivp``'s LSODA called directly (:data:`PLAIN_LSODA`) and a bare
+    loop of SciPy's LSODA steps (:data:`STEPPED_LSODA`).
     """
     q0, qd0 = paper_initial_state()
     reference = simulate(
@@ -291,9 +312,10 @@ def time_landings(
 
     runs = {method: landing(method) for method in methods}
     runs[PLAIN_LSODA] = lambda: _plain_lsoda(model, t_end)
+    runs[STEPPED_LSODA] = lambda: _stepped_lsoda(model, t_end)
     results = []
     for name, run in runs.items():
-        simulate(model, q0, qd0, min(t_end, 0.01), method=name.removesuffix("-plain"))  # warm-up
+        simulate(model, q0, qd0, min(t_end, 0.01), method=name.split("-")[0])  # warm-up
         seconds, nfev, error = [], 0, 0.0
         for _ in range(1 if name == "RK4" else repeats):
             start = time.perf_counter()

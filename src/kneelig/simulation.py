@@ -19,7 +19,8 @@ about as much as the evaluations (about 3.5 µs each, :class:`~kneelig.fast_dyna
 called directly with ``t_eval``, the landing takes about 2.7 × its evaluations. kneelig hands
 ``solve_ivp`` a lean subclass of its LSODA (:mod:`kneelig.lsoda_stepping`: no wrappers around
 the right-hand side, the output times read off LSODA's own interpolant in one vectorized pass),
-the same steps and the same outputs to rounding at about 1.9 ×. ``"odeint"`` runs the same
+the same steps and the same outputs to rounding at about 2 × (a bare loop of SciPy's LSODA
+steps with no output costs about 1.5 ×). ``"odeint"`` runs the same
 ODEPACK LSODA through :func:`scipy.integrate.odeint`, whose stepping loop is compiled: about as
 many evaluations, the same accuracy, about 1.2 ×, 1.6 times faster again. It is an option, not
 the default, because kneelig's design integrates with ``solve_ivp``.

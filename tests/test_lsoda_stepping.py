@@ -36,6 +36,31 @@ def test_available_with_the_installed_scipy() -> None:
     assert lsoda_stepping.available()
 
 
+@pytest.mark.parametrize(
+    "breakage",
+    [
+        pytest.param("_HCUR", id="layout"),  # a SciPy whose work array moved: wrong outputs
+        pytest.param("__init__", id="internals"),  # a SciPy without the internals
+    ],
+)
+def test_not_available_when_scipy_changes(monkeypatch, breakage) -> None:
+    if breakage == "_HCUR":
+        monkeypatch.setattr(lsoda_stepping, "_HCUR", lsoda_stepping._HU)
+    else:
+
+        def missing(self, *args, **kwargs):
+            raise AttributeError("'LSODA' object has no attribute '_lsoda_solver'")
+
+        monkeypatch.setattr(lsoda_stepping._LeanLSODA, "__init__", missing)
+    lsoda_stepping.available.cache_clear()
+    try:
+        assert not lsoda_stepping.available()
+    finally:
+        monkeypatch.undo()
+        lsoda_stepping.available.cache_clear()
+    assert lsoda_stepping.available()
+
+
 @pytest.fixture(scope="module")
 def landing_rhs(paper_model):
     q0, qd0 = kneelig.paper_initial_state()

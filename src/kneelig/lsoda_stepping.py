@@ -30,12 +30,14 @@ This reads LSODA's documented optional outputs and work array (ODEPACK's ``lsoda
 ``RWORK(11)`` = HU, ``RWORK(12)`` = HCUR, ``RWORK(21...)`` = the Nordsieck array YH (column-major,
 n × (q + 1)), ``IWORK(12)`` = NFE, ``IWORK(13)`` = NJE, ``IWORK(14)`` = NQU, ``IWORK(15)`` =
 NQCUR, through SciPy's private ``_lsoda_solver`` attribute, as SciPy's own dense output does.
-:func:`available` says whether the installed SciPy still has it; if not, :mod:`kneelig.simulation`
-falls back to plain ``solve_ivp(t_eval=...)``. The tests compare the two paths to 1e-12.
+:func:`available` checks once per process that the installed SciPy still has it and that the
+two paths agree on a test problem; if not, :mod:`kneelig.simulation` falls back to plain
+``solve_ivp(t_eval=...)``. The tests compare the two paths on the paper's landing to 1e-12.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -159,21 +161,32 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
         self.njev = self.nlu = int(self._iwork[_NJE])
 
 
+def _probe_rhs(t: float, y: Array) -> Array:
+    """A small test problem: a harmonic oscillator (Adams) and a stiff lag of cos t (BDF)."""
+    return np.array([y[1], -y[0], -1000.0 * (y[2] - math.cos(t))])
+
+
+@functools.cache
 def available() -> bool:
-    """Whether the installed SciPy's LSODA has the internals :class:`LeanLSODA` reads."""
+    """Whether the lean path works with the installed SciPy (checked once per process).
+
+    It does when SciPy's LSODA has the internals :class:`_LeanLSODA` reads and, on a small
+    problem that switches between Adams and BDF, :func:`integrate` takes the same evaluations as
+    plain ``solve_ivp(method="LSODA", t_eval=...)`` and its outputs equal those to 1e-12.
+    """
+    y0, times = np.array([1.0, 0.0, 0.0]), np.linspace(0.0, 2.0, 41)
     try:
-        solver = LSODA(lambda t, y: -y, 0.0, np.ones(1), 1.0)
-        integrator = solver._lsoda_solver._integrator
-        return (
-            isinstance(integrator.rwork, np.ndarray)
-            and isinstance(integrator.iwork, np.ndarray)
-            and integrator.call_args[2] in (1, 5)
-            and callable(integrator.run)
-            and isinstance(integrator.max_order_ns, int)
-            and isinstance(integrator.messages, dict)
+        ys, evaluations, status, _ = integrate(
+            _probe_rhs, y0, 2.0, times, rtol=1e-8, atol=1e-10, max_evaluations=100_000
         )
-    except (AttributeError, IndexError, TypeError):
+        plain = solve_ivp(
+            _probe_rhs, (0.0, 2.0), y0, method="LSODA", t_eval=times, rtol=1e-8, atol=1e-10
+        )
+    except (AttributeError, IndexError, KeyError, TypeError, ValueError, RuntimeError):
         return False
+    expected = plain.y.T[1:]
+    difference = np.abs(ys[1:] - expected) / (np.abs(expected) + 1.0)
+    return bool(status == 0 and evaluations == plain.nfev and np.max(difference) < 1e-12)
 
 
 def _interpolate(history: _History, n: int) -> Array:

@@ -298,6 +298,26 @@ def test_cli_sweep_existing_output(tmp_path, capsys) -> None:
     assert len(pd.read_csv(output)) == 1
 
 
+def test_cli_sweep_integrator_options(tmp_path) -> None:
+    from kneelig.cli import main
+
+    output = tmp_path / "sweep.csv"
+    argv = ["sweep", "--drop-height", "0.3", "--t-end", "0.05", "--processes", "1"]
+    argv += ["--method", "odeint", "--rtol", "1e-7", "--output", str(output), "--no-progress"]
+    assert main(argv) == 0
+    row = pd.read_csv(output).iloc[0]
+    expected = sweep(
+        kneelig.Parameters.paper(),
+        {"drop_height": [0.3]},
+        t_end=0.05,
+        processes=1,
+        method="odeint",
+        rtol=1e-7,
+    ).iloc[0]
+    assert row.sweep_id == expected.sweep_id
+    assert row.peak_ligament_strain == pytest.approx(expected.peak_ligament_strain, rel=1e-12)
+
+
 def test_cli_sweep_interrupted_then_resumed(tmp_path) -> None:
     """A real interruption: SIGINT the CLI mid-sweep, then --resume finishes the file."""
     output = tmp_path / "sweep.csv"

@@ -232,6 +232,15 @@ def test_cli_view_writes_html(tmp_path) -> None:
     assert "MeshCat.Viewer" in text and "data:application/octet-binary;base64" in text
 
 
+def test_cli_view_integrator_options(tmp_path, capsys) -> None:
+    target = tmp_path / "odeint.html"
+    argv = ["view", "--html", str(target), "--t-end", "0.2", "--method", "odeint"]
+    assert main([*argv, "--rtol", "1e-7"]) == 0
+    assert "MeshCat.Viewer" in target.read_text(encoding="utf-8")
+    assert main([*argv, "--rtol", "-1"]) == 2
+    assert "rtol" in capsys.readouterr().err
+
+
 def test_cli_view_landing_from_height(tmp_path, capsys) -> None:
     target = tmp_path / "h050.html"
     argv = ["view", "--html", str(target), "--t-end", "0.2", "--height", "0.5", "--bone-contact"]

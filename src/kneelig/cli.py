@@ -99,8 +99,12 @@ def _describe(args: argparse.Namespace) -> str:
     )
 
 
+def _integrator_options(args: argparse.Namespace) -> dict[str, Any]:
+    return {"method": args.method, "rtol": args.rtol, "atol": args.atol}
+
+
 def _simulate(args: argparse.Namespace) -> int:
-    options = {"method": args.method, "rtol": args.rtol, "atol": args.atol}
+    options = _integrator_options(args)
     result, figures = run_landing(Path(args.output), **_landing_options(args), **options)
     print(f"kneelig: {_describe(args)}")
     print(result.summary())
@@ -180,6 +184,7 @@ def _sweep(args: argparse.Namespace) -> int:
             resume=args.resume,
             overwrite=args.overwrite,
             progress=progress,
+            **_integrator_options(args),
         )
     except KeyboardInterrupt:
         print(f"kneelig: interrupted; finished rows are in {output} (rerun with --resume)")
@@ -223,6 +228,21 @@ def _add_impact_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_integrator_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--method",
+        default=DEFAULT_METHOD,
+        choices=METHODS,
+        help=f"integrator (default {DEFAULT_METHOD}; odeint: the same LSODA, faster)",
+    )
+    parser.add_argument(
+        "--rtol", type=float, default=DEFAULT_RTOL, help=f"relative tolerance ({DEFAULT_RTOL:g})"
+    )
+    parser.add_argument(
+        "--atol", type=float, default=DEFAULT_ATOL, help=f"absolute tolerance ({DEFAULT_ATOL:g})"
+    )
+
+
 def _add_landing_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--height",
@@ -248,9 +268,7 @@ def build_parser() -> argparse.ArgumentParser:
         "simulate", help="simulate the paper's landing (or one from --height), write figures"
     )
     sim.add_argument("--output", default="figures", help="folder for the PNGs (default: figures)")
-    sim.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS)
-    sim.add_argument("--rtol", type=float, default=DEFAULT_RTOL)
-    sim.add_argument("--atol", type=float, default=DEFAULT_ATOL)
+    _add_integrator_arguments(sim)
     sim.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
     _add_landing_arguments(sim)
     sim.set_defaults(handler=_simulate)
@@ -274,6 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_impact_arguments(sw)
     sw.add_argument("--t-end", type=float, default=1.0, help="duration of each landing [s]")
+    _add_integrator_arguments(sw)
     sw.add_argument("--processes", type=int, default=None, help="local processes (default: all)")
     sw.add_argument("--scheduler", default=None, help="Dask scheduler address, tcp://host:port")
     sw.add_argument("--output", default="sweep.csv", help="CSV file of rows (default sweep.csv)")
@@ -287,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _view(args: argparse.Namespace) -> int:
     from . import viewer
 
-    result = simulate_cli_landing(**_landing_options(args))
+    result = simulate_cli_landing(**_landing_options(args), **_integrator_options(args))
     print(f"kneelig: {_describe(args)}")
     with viewer.LandingViewer(result.model, host=args.host, port=args.port) as view:
         view.play(result, slowdown=args.slowdown, repetitions=args.repetitions)
@@ -311,6 +330,7 @@ def _add_view_parser(commands: Any) -> None:
     view.add_argument("--slowdown", type=float, default=1.0, help="slow-down factor (1: real time)")
     view.add_argument("--repetitions", type=int, default=1, help="times the animation plays")
     view.add_argument("--t-end", type=float, default=1.0, help="duration [s] (default 1)")
+    _add_integrator_arguments(view)
     _add_landing_arguments(view)
     view.add_argument("--host", default="127.0.0.1", help="interface (default: loopback only)")
     view.add_argument("--port", type=int, default=None, help="web port (default: free from 7000)")

@@ -62,3 +62,58 @@ def test_readme_landing_numbers() -> None:
     assert f"compression at {compression_mm:.2f} mm" in text
     off = np.max(np.abs(np.rad2deg(table_ii.q[-1, :3])))
     assert f"ends {off:.1f}° from upright" in text
+
+
+def test_readme_injury_map_numbers() -> None:
+    """The injury-map paragraph's numbers come from the example's sweep and these runs."""
+    import numpy as np
+
+    import kneelig
+    from kneelig.paper import PAPER_POSTURE_DEG
+    from kneelig.sweep import sweep
+
+    text = " ".join(README.read_text().split())
+    base = kneelig.Parameters.paper(bone_contact=True)
+    heights = [0.3, 0.5, 0.8]
+    grid = {  # examples/injury_map.py's default grid
+        "drop_height": heights,
+        "knee_flexion": list(np.deg2rad([40, 55, 70, 85, 100, 115])),
+        "trunk_angle": list(np.deg2rad([0, 10, 20, 30, 40, 50])),
+    }
+    frame = sweep(base, grid)
+    assert (frame.error == "").all()
+    spans = []
+    for height in heights:
+        rows = frame[frame.drop_height == height]
+        strain = rows.pivot(
+            index="knee_flexion", columns="trunk_angle", values="peak_ligament_strain"
+        )
+        percent = 100 * strain.to_numpy()  # rows: knee flexion, columns: trunk angle
+        spans.append(f"{percent.min():.1f}–{percent.max():.1f} %")
+        lowest_knee = np.rad2deg(strain.index[np.argmin(percent.min(axis=1))])
+        assert 85 <= round(lowest_knee) <= 100, height
+        worst_knee, worst_trunk = np.unravel_index(np.argmax(percent), percent.shape)
+        expected_worst = (5, 5) if height == 0.8 else (0, None)
+        assert worst_knee == expected_worst[0], height
+        if expected_worst[1] is not None:
+            assert worst_trunk == expected_worst[1], height
+        assert np.all(percent[:, -1] > percent[:, 0]), height  # grows with trunk lean
+    assert f"the maps span {spans[0]}, {spans[1]} and {spans[2]} at 0.3, 0.5 and 0.8 m" in text
+    on = sweep(base, {"drop_height": heights}).peak_ligament_strain
+    off = sweep(base, {"drop_height": heights, "torques.peak": [0.0]}).peak_ligament_strain
+    assert np.all(off.to_numpy() < on.to_numpy())
+    written = (
+        f"from {100 * on[0]:.1f} %, {100 * on[1]:.1f} % and {100 * on[2]:.1f} % to "
+        f"{100 * off[0]:.1f} %, {100 * off[1]:.1f} % and {100 * off[2]:.1f} %"
+    )
+    assert written in text
+    model = kneelig.LandingModel(base)
+    crouch = np.concatenate([np.deg2rad(PAPER_POSTURE_DEG), [0.0]])
+    springs = sum(
+        float(e.potential_energy(crouch))
+        for e in model.force_elements
+        if isinstance(e, kneelig.Muscles)
+    )
+    assert f"stores {springs / 1e3:.1f} kJ in them" in text
+    fall = [model.total_mass * model.parameters.gravity * h / 1e3 for h in (0.3, 0.8)]
+    assert f"against the {fall[0]:.1f}–{fall[1]:.1f} kJ that the fall brings" in text

@@ -101,6 +101,13 @@ def test_the_order_lowering_correction_is_exercised(landing_rhs) -> None:
     step = np.searchsorted(history.step_ends[: history.kept], times, side="left")
     assert np.count_nonzero(orders[step, 1] < orders[step, 0]) > 10
     assert history.kept < times.size  # several outputs share a step early on
+    # the columns beyond a step's order are not read, whatever they hold
+    ys = lsoda_stepping._interpolate(history, y0.size)
+    columns = np.arange((history.work.shape[1] - 10) // y0.size)
+    for k in range(history.kept):
+        unused = columns > orders[k, 0]
+        history.work[k, 10:].reshape(-1, y0.size)[unused] = np.nan
+    np.testing.assert_array_equal(lsoda_stepping._interpolate(history, y0.size), ys)
 
 
 def test_stiff_problem_switches_to_bdf_and_matches() -> None:
@@ -154,3 +161,42 @@ def test_simulate_uses_the_lean_path_and_its_fallback_agrees(paper_model, monkey
         a, b = getattr(fast, name)[1:], getattr(fallback, name)[1:]
         assert relative_difference(a, b) < 1e-12, name
     np.testing.assert_array_equal(fast.q[0], q0)
+
+
+def test_a_step_of_zero_length_fails_at_once() -> None:
+    # an infinite derivative makes LSODA's step size fall to zero while it reports success;
+    # plain solve_ivp then grinds without end
+    def infinite_later(t: float, y: np.ndarray) -> np.ndarray:
+        return np.full_like(y, np.inf) if t > 0.5 else -y
+
+    with pytest.raises(kneelig.IntegrationError, match="no progress") as info:
+        lean(infinite_later, np.ones(2), 1.0, np.linspace(0.0, 1.0, 11), max_evaluations=10**6)
+    assert info.value.t_failed < 0.6
+
+
+@pytest.mark.parametrize("method", ["LSODA", "RK45", "odeint", "RK4"])
+def test_an_output_time_within_rounding_past_t_end_is_t_end(paper_model, method) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    exact = kneelig.simulate(paper_model, q0, qd0, 0.2, method=method, t_eval=[0.0, 0.1, 0.2])
+    rounded = kneelig.simulate(
+        paper_model, q0, qd0, 0.2, method=method, t_eval=[0.0, 0.1, 0.2 * (1 + 5e-13)]
+    )
+    np.testing.assert_array_equal(rounded.t, exact.t)
+    assert relative_difference(rounded.q, exact.q) < 1e-12
+
+
+def test_two_output_times_past_t_end_raise(paper_model) -> None:
+    q0, qd0 = kneelig.paper_initial_state()
+    with pytest.raises(kneelig.ParameterError, match=r"^t_eval: has more than one time at t_end"):
+        kneelig.simulate(
+            paper_model, q0, qd0, 0.2, t_eval=[0.0, 0.2 * (1 + 2e-13), 0.2 * (1 + 5e-13)]
+        )
+
+
+def test_the_last_step_is_kept_whatever_the_outputs() -> None:
+    history = lsoda_stepping._History(times=np.array([0.25]), max_evaluations=np.inf)
+    solve_ivp(
+        lambda t, y: -y, (0.0, 1.0), np.ones(1), method=lsoda_stepping._LeanLSODA,
+        rtol=RTOL, atol=ATOL, history=history,
+    )  # fmt: skip
+    assert history.step_ends[history.kept - 1] == 1.0

@@ -36,7 +36,8 @@ class IntegrationError(KneeligError, RuntimeError):
     message
         Why it failed, including the solver's own message.
     t_failed
-        The time [s] reached before the failure.
+        The time [s] reached before the failure: that of the failing evaluation, or, for the
+        default LSODA (which checks after each step), the end of the last step it took.
     """
 
     def __init__(self, message: str, t_failed: float) -> None:

@@ -127,6 +127,10 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
             self.status = "failed"
             self._count()
             return str(integrator.messages.get(integrator.istate, "unexpected LSODA state"))
+        if t <= t_old:  # LSODA's step size fell to zero (seen with an inf right-hand side)
+            self.status = "failed"
+            self._count()
+            return "LSODA made no progress: its step size fell to zero (a non-finite derivative?)"
         self.t_old, self.t, self.y = t_old, t, y
         if iwork[_NFE] > history.max_evaluations:
             raise IntegrationError(
@@ -134,7 +138,7 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
                 "evaluations (a far too stiff problem? raise max_evaluations to go on)",
                 t,
             )
-        if t >= self._next_output:
+        if t >= self._next_output or t >= self.t_bound:  # the last step is always kept
             self._keep(t)
         if t >= self.t_bound:
             self.status = "finished"
@@ -203,10 +207,10 @@ def _interpolate(history: _History, n: int) -> Array:
     powers[:, 0] = 1.0
     for j in range(1, columns):
         powers[:, j] = powers[:, j - 1] * x
-    powers[np.arange(columns)[None, :] > order[:, None]] = 0.0
     lowered = np.flatnonzero(next_order < order)
     powers[lowered, order[lowered]] *= (h[lowered] / h_used[lowered]) ** order[lowered]
-    yh = work[:, _YH - _HU :].reshape(kept, columns, n)  # YH is column-major: column j
+    yh = work[:, _YH - _HU :].reshape(kept, columns, n).copy()  # YH is column-major: column j
+    yh[np.arange(columns)[None, :] > orders[:, :1]] = 0.0  # the columns beyond a step's order
     values: Array = np.matmul(powers[:, None, :], yh[step])[:, 0, :]
     return values
 

@@ -16,7 +16,7 @@ between a non-stiff Adams and a stiff BDF formula as the solution asks. Measured
 
 ``solve_ivp`` steps LSODA from Python, about 1 300 steps for the landing, and its driver costs
 about as much as the evaluations (about 3.5 µs each, :class:`~kneelig.fast_dynamics.FastDynamics`):
-called directly with ``t_eval``, the landing takes about 2.7 × its evaluations. kneelig hands
+called directly with ``t_eval``, the landing takes about 2.7–2.9 × its evaluations. kneelig hands
 ``solve_ivp`` a lean subclass of its LSODA (:mod:`kneelig.lsoda_stepping`: no wrappers around
 the right-hand side, the output times read off LSODA's own interpolant in one vectorized pass),
 the same steps and the same outputs to rounding at about 2 × (a bare loop of SciPy's LSODA
@@ -247,6 +247,10 @@ def _output_times(t_end: float, t_eval: ArrayLike | None) -> Array:
         raise ParameterError("t_eval", "must be finite and strictly increasing")
     if times[0] < 0.0 or times[-1] > t_end * (1 + 1e-12):
         raise ParameterError("t_eval", f"must lie in [0, t_end = {t_end}] s")
+    if times[-1] > t_end:  # within rounding of t_end (say, from np.arange): read as t_end
+        times = np.minimum(times, t_end)
+        if np.any(np.diff(times) <= 0):
+            raise ParameterError("t_eval", f"has more than one time at t_end = {t_end} s")
     return times
 
 

@@ -10,8 +10,8 @@ same ODEPACK LSODA takes the same steps; the subclass
 
 - gives LSODA the right-hand side itself (no wrappers; the evaluation count is LSODA's own,
   ``IWORK(12)``);
-- after each step whose interval :math:`(t_{n-1}, t_n]` holds output times, copies LSODA's
-  Nordsieck history, the data SciPy's LSODA dense output reads;
+- after each step whose interval :math:`(t_{n-1}, t_n]` holds output times, and after the
+  last, copies LSODA's Nordsieck history, the data SciPy's LSODA dense output reads;
 - and after the integration evaluates every output time :math:`\tau` in one vectorized pass with
   that interpolant,
 
@@ -105,8 +105,7 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
         self.y = np.array(self.y, dtype=float)  # LSODA works on it in place: not the caller's y0
         self._no_jacobian = lambda: None
         self._history = history
-        self._outputs = [float(t) for t in history.times if t > t0]  # the pending ones, reversed
-        self._outputs.reverse()
+        self._outputs: list[float] = history.times[history.times > t0].tolist()[::-1]  # pending
         self._next_output = self._outputs[-1] if self._outputs else math.inf
         record = _YH + (integrator.max_order_ns + 1) * self.n - _HU
         capacity = 64

@@ -20,7 +20,7 @@ called directly with ``t_eval``, the landing takes about 2.7–2.9 × its evalua
 ``solve_ivp`` a lean subclass of its LSODA (:mod:`kneelig.lsoda_stepping`: no wrappers around
 the right-hand side, the output times read off LSODA's own interpolant in one vectorized pass),
 the same steps and the same outputs to rounding at about 2 × (a bare loop of SciPy's LSODA
-steps with no output costs about 1.5 ×). ``"odeint"`` runs the same
+steps with no output costs 1.5–1.6 ×). ``"odeint"`` runs the same
 ODEPACK LSODA through :func:`scipy.integrate.odeint`, whose stepping loop is compiled: about as
 many evaluations, the same accuracy, about 1.2 ×, 1.6 times faster again. It is an option, not
 the default, because kneelig's design integrates with ``solve_ivp``.

@@ -58,6 +58,7 @@ from .simulation import (
     DEFAULT_METHOD,
     DEFAULT_RTOL,
     METHODS,
+    augmented_state,
     default_output_times,
     simulate,
     state_derivative,
@@ -259,7 +260,7 @@ def _plain_lsoda(model: LandingModel, t_end: float) -> tuple[Array, int]:
     solution = solve_ivp(
         state_derivative(model),
         (0.0, t_end),
-        np.concatenate([q0, qd0, [0.0, 0.0]]),
+        augmented_state(q0, qd0),
         method="LSODA",
         t_eval=default_output_times(t_end),
         rtol=DEFAULT_RTOL,
@@ -276,7 +277,7 @@ output: about the least that ``solve_ivp``'s LSODA, which runs that loop, can co
 def _stepped_lsoda(model: LandingModel, t_end: float) -> tuple[Array, int]:
     """The paper's landing by a bare loop of SciPy's LSODA steps: (final q, evaluations)."""
     q0, qd0 = paper_initial_state()
-    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    y0 = augmented_state(q0, qd0)
     solver = LSODA(state_derivative(model), 0.0, y0, t_end, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL)
     while solver.status == "running":
         solver.step()

@@ -43,3 +43,17 @@ class IntegrationError(KneeligError, RuntimeError):
     def __init__(self, message: str, t_failed: float) -> None:
         self.t_failed = t_failed
         super().__init__(f"integration failed at t = {t_failed:.6g} s: {message}")
+
+    @classmethod
+    def too_many_evaluations(cls, max_evaluations: int, t_failed: float) -> IntegrationError:
+        """The integration passed its cap of ``max_evaluations`` right-hand-side evaluations."""
+        return cls(
+            f"more than max_evaluations = {max_evaluations} right-hand-side evaluations "
+            "(a far too stiff problem? raise max_evaluations to go on)",
+            t_failed,
+        )
+
+    @classmethod
+    def overflow(cls, t_failed: float) -> IntegrationError:
+        """The right-hand side overflowed (:class:`OverflowError`): the state diverged."""
+        return cls("the state diverged (floating-point overflow)", t_failed)

@@ -132,11 +132,7 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
             return "LSODA made no progress: its step size fell to zero (a non-finite derivative?)"
         self.t_old, self.t, self.y = t_old, t, y
         if iwork[_NFE] > history.max_evaluations:
-            raise IntegrationError(
-                f"more than max_evaluations = {int(history.max_evaluations)} right-hand-side "
-                "evaluations (a far too stiff problem? raise max_evaluations to go on)",
-                t,
-            )
+            raise IntegrationError.too_many_evaluations(int(history.max_evaluations), t)
         if t >= self._next_output or t >= self.t_bound:  # the last step is always kept
             self._keep(t)
         if t >= self.t_bound:
@@ -260,9 +256,7 @@ def integrate(
             rhs, (0.0, t_end), y0, method=_LeanLSODA, rtol=rtol, atol=atol, history=history
         )
     except OverflowError:
-        raise IntegrationError(
-            "the state diverged (floating-point overflow)", history.t_reached
-        ) from None
+        raise IntegrationError.overflow(history.t_reached) from None
     if solution.status < 0:
         raise IntegrationError(f"LSODA: {solution.message}", history.t_reached)
     ys = _interpolate(history, y0.size)

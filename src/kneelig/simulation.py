@@ -113,6 +113,11 @@ def state_derivative(model: LandingModel, *, fast: bool = True) -> Callable[[flo
     return rhs
 
 
+def augmented_state(q: Array, qd: Array) -> Array:
+    r"""The integrated state :math:`[q, \dot q, W_{in} = 0, W_{diss} = 0]` (10,) at the start."""
+    return np.concatenate([q, qd, [0.0, 0.0]])
+
+
 def _odeint(
     rhs: Callable[[float, Array], Array], y0: Array, times: Array, rtol: float, atol: float
 ) -> tuple[Array, int, str]:
@@ -207,15 +212,11 @@ def _guarded(
         nonlocal count
         count += 1
         if count > limit:
-            raise IntegrationError(
-                f"more than max_evaluations = {max_evaluations} right-hand-side evaluations "
-                "(a far too stiff problem? raise max_evaluations to go on)",
-                t,
-            )
+            raise IntegrationError.too_many_evaluations(int(limit), t)
         try:
             return rhs(t, y)
         except OverflowError:
-            raise IntegrationError("the state diverged (floating-point overflow)", t) from None
+            raise IntegrationError.overflow(t) from None
 
     return guarded
 
@@ -350,7 +351,7 @@ def simulate(
         max_evaluations=max_evaluations,
     )
     cap = None if method == "RK4" else max_evaluations  # RK4's count is fixed by its step
-    y0 = np.concatenate([q0, qd0, [0.0, 0.0]])
+    y0 = augmented_state(q0, qd0)
     lean = method == "LSODA" and lsoda_stepping.available()
     # the lean LSODA checks the cap and the overflow itself, per step
     rhs = state_derivative(model) if lean else _guarded(state_derivative(model), cap)

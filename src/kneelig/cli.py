@@ -451,9 +451,11 @@ def _sweep(args: argparse.Namespace) -> int:
             shown[column + DEGREES_SUFFIX] = np.round(np.rad2deg(shown[column]), 9)
             table.append(column + DEGREES_SUFFIX)
     shown["peak_ligament_strain_pct"] = np.round(100.0 * shown["peak_ligament_strain"], 4)
+    shown["peak_acl_strain_pct"] = np.round(100.0 * shown["peak_acl_strain"], 4)
     worst = shown.sort_values("peak_ligament_strain", ascending=False).head(5)
     print("highest peak ligament strain (angles in rad, and in deg in the *_deg columns):")
-    columns = [*table, "peak_ligament_strain_pct", "peak_grf_bw", "recovered"]
+    columns = [*table, "peak_ligament_strain_pct", "peak_acl_strain_pct", "peak_grf_bw"]
+    columns.append("recovered")
     print(worst[columns].to_string())
     return 0
 

@@ -57,6 +57,35 @@ class Outcome:
     """The same at the hip [J/kg]."""
     peak_knee_extensor_moment: float
     """Largest net knee extensor moment per kg of body mass [N m/kg] (both legs)."""
+    peak_anterior_tibial_translation: float
+    """Largest anterior tibial translation since touchdown [m], touchdown to the lowest COM
+    (zero for the paper's model)."""
+    peak_acl_strain: float
+    """Largest strain of the more strained ACL bundle [1], touchdown to the lowest COM
+    (:attr:`SimulationResult.knee_ligaments <kneelig.simulation.result.SimulationResult.
+    knee_ligaments>`; NaN when the knee has no ACL)."""
+    peak_acl_force: float
+    """Largest ACL force, its bundles summed [N], over the same window (one knee)."""
+    time_of_peak_acl_strain: float
+    """Time of :attr:`peak_acl_strain` after touchdown [s]."""
+    peak_pcl_strain: float
+    """The same for the PCL [1]."""
+    peak_pcl_force: float
+    """[N]"""
+    time_of_peak_pcl_strain: float
+    """[s]"""
+    peak_mcl_strain: float
+    """The same for the MCL [1]."""
+    peak_mcl_force: float
+    """[N]"""
+    time_of_peak_mcl_strain: float
+    """[s]"""
+    peak_lcl_strain: float
+    """The same for the LCL [1]."""
+    peak_lcl_force: float
+    """[N]"""
+    time_of_peak_lcl_strain: float
+    """[s]"""
     recovered: bool
     """Whether every |θ_i| is within :data:`RECOVERY_TOLERANCE` of upright at the end."""
     recovery_time: float
@@ -132,6 +161,35 @@ def landing_end(result: SimulationResult, start: int) -> int:
     return start + 1 + int(rising[0]) if rising.size else result.t.size - 1
 
 
+LIGAMENTS = ("ACL", "PCL", "MCL", "LCL")
+"""The ligaments whose peaks an :class:`Outcome` holds."""
+
+
+def ligament_peaks(result: SimulationResult, start: int, stop: int) -> dict[str, float]:
+    """The ligament fields of an :class:`Outcome` over samples start..stop.
+
+    ``peak_<lig>_strain``, ``peak_<lig>_force`` and ``time_of_peak_<lig>_strain`` (after
+    touchdown; NaN for a ligament the knee lacks), and ``peak_anterior_tibial_translation``.
+    """
+    knee, strains, forces, moved = result.ligament_window(start, stop)
+    groups = np.array(knee.groups)
+    fields: dict[str, float] = {"peak_anterior_tibial_translation": float(np.max(moved))}
+    for ligament in LIGAMENTS:
+        name = ligament.lower()
+        columns = groups == ligament
+        if not np.any(columns):
+            peak = force = time = math.nan
+        else:
+            strain = strains[:, columns].max(axis=1)
+            i = int(np.argmax(strain))
+            peak, force = float(strain[i]), float(np.max(forces[:, columns].sum(axis=1)))
+            time = float(result.t[start + i] - result.t[start])
+        fields[f"peak_{name}_strain"] = peak
+        fields[f"peak_{name}_force"] = force
+        fields[f"time_of_peak_{name}_strain"] = time
+    return fields
+
+
 def outcome_of(result: SimulationResult) -> Outcome:
     """The :class:`Outcome` of ``result`` (vectorised over its samples)."""
     strain = result.ligament_strain
@@ -163,6 +221,7 @@ def outcome_of(result: SimulationResult) -> Outcome:
         absorbed_work_knee=float(work[1]),
         absorbed_work_hip=float(work[2]),
         peak_knee_extensor_moment=float(np.max(result.joint_moments()[:, 1]) / mass),
+        **ligament_peaks(result, start, lowest),
         recovered=result.recovered,
         recovery_time=recovery_time(result.t, result.model.segment_angles(result.q)),
         final_theta1=final_q[0],

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..forces.bundles import KneeBundles
 from ..forces.contact import BoneContact
 from ..forces.ground import GroundContact
 from ..forces.ligament import Ligament
@@ -69,6 +70,29 @@ class Energies:
             - self.torque_work
             + self.dissipated
         )
+
+
+@dataclass(frozen=True)
+class KneeLigamentStates:
+    """One knee's bundles along a trajectory: strains [1] and forces [N] (N, n), translation [m]."""
+
+    bundles: KneeBundles
+    strains: Array
+    forces: Array
+    anterior_translation: Array
+
+    def frame(self, t: Array, values: Array, unit: str, group_unit: str, how: str) -> pd.DataFrame:
+        """A DataFrame of ``values`` per bundle and per group, with ``attrs["units"]``."""
+        import pandas as pd
+
+        columns: dict[str, Array] = {"time_s": t}
+        for i, name in enumerate(self.bundles.names):
+            columns[f"{name}_{unit}"] = values[:, i]
+        for group, reduced in self.bundles.by_group(values, how).items():
+            columns[f"{group}_{group_unit}"] = reduced
+        frame = pd.DataFrame(columns)
+        frame.attrs["units"] = {c: c.rsplit("_", 1)[-1].replace("frac", "1") for c in columns}
+        return frame
 
 
 def _read_only(array: Array) -> Array:
@@ -242,6 +266,86 @@ class SimulationResult:
             return _read_only(np.zeros(self.t.size))
         i = self.model.distraction_index
         return _read_only(self.model.ligament.force(self.q[:, i], self.qd[:, i]))
+
+    @cached_property
+    def knee_ligaments(self) -> KneeLigamentStates:
+        """One knee's bundles along the trajectory (:class:`KneeLigamentStates`).
+
+        The human model: the tibia's quasi-static balance under the landing's knee loads
+        (:mod:`kneelig.dynamics.knee_loading`). The paper's model: the geometric map of its
+        knee flexion and equivalent-ligament x (:func:`kneelig.ligament_strains`), with no
+        anterior translation.
+        """
+        from ..dynamics.human_model import HumanLandingModel
+        from ..dynamics.knee import bundle_lengths, subject_bundles
+        from ..dynamics.knee_loading import knee_loading
+
+        knee = subject_bundles(self.model.parameters)
+        if isinstance(self.model, HumanLandingModel):
+            loading = knee_loading(self.model, self.t, self.q, self.qd, self._accelerations, knee)
+            strains, forces = loading.strains, loading.forces
+            anterior = loading.anterior_translation
+        else:
+            lengths = bundle_lengths(knee, self.knee_flexion, 0.0, self.distraction)
+            strains, forces = knee.strain(lengths), knee.spring_force(lengths)
+            anterior = np.zeros(self.t.size)
+        return KneeLigamentStates(
+            knee, _read_only(strains), _read_only(forces), _read_only(anterior)
+        )
+
+    def ligament_window(self, start: int, stop: int) -> tuple[KneeBundles, Array, Array, Array]:
+        """(knee, strains, forces, anterior translation since ``start``), samples start..stop.
+
+        :attr:`knee_ligaments`' values, computed for just those samples when they are not
+        cached yet (the human model's balance costs a bisection a sample).
+        """
+        from ..dynamics.human_model import HumanLandingModel
+
+        if "knee_ligaments" in self.__dict__ or not isinstance(self.model, HumanLandingModel):
+            states = self.knee_ligaments
+            window = slice(start, stop + 1)
+            moved = states.anterior_translation[window] - states.anterior_translation[start]
+            return states.bundles, states.strains[window], states.forces[window], moved
+        from ..dynamics.knee import subject_bundles
+        from ..dynamics.knee_loading import knee_loading
+
+        knee = subject_bundles(self.model.parameters)
+        window = slice(start, stop + 1)
+        loading = knee_loading(
+            self.model,
+            self.t[window],
+            self.q[window],
+            self.qd[window],
+            self._accelerations[window],
+            knee,
+        )
+        return knee, loading.strains, loading.forces, loading.anterior_translation
+
+    @property
+    def anterior_tibial_translation(self) -> Array:
+        """The tibia's anterior translation since t = 0 [m], > 0 forward, shape (N,).
+
+        Zero throughout for the paper's model, whose tibia cannot slide.
+        """
+        return self.knee_ligaments.anterior_translation
+
+    def ligament_strains(self) -> pd.DataFrame:
+        """Each bundle's strain [1] over time (one knee), a DataFrame.
+
+        Columns ``time_s``, ``<bundle>_strain_frac`` and ``<group>_max_strain_frac`` (the most
+        strained bundle of ACL, PCL, MCL, LCL, ...); units in ``attrs["units"]``.
+        """
+        states = self.knee_ligaments
+        return states.frame(self.t, states.strains, "strain_frac", "max_strain_frac", "max")
+
+    def ligament_forces(self) -> pd.DataFrame:
+        """Each bundle's spring force [N] over time (one knee), a DataFrame.
+
+        Columns ``time_s``, ``<bundle>_force_N`` and ``<group>_force_N`` (its bundles summed;
+        a one-bundle group, LCL or PFL, shares its bundle's column).
+        """
+        states = self.knee_ligaments
+        return states.frame(self.t, states.forces, "force_N", "force_N", "sum")
 
     # -- whole body -------------------------------------------------------------------------
     @cached_property

@@ -69,11 +69,18 @@ QUANTITIES: dict[str, tuple[str, float]] = {
     "negative work absorbed, ankle": ("absorbed_work_ankle", 1.0),
     "negative work absorbed, knee": ("absorbed_work_knee", 1.0),
     "negative work absorbed, hip": ("absorbed_work_hip", 1.0),
-    "peak ACL strain (simulation: OpenSim + finite-element k": ("peak_ligament_strain", 100.0),
+    "peak ACL strain (simulation: OpenSim + finite-element k": ("peak_acl_strain", 100.0),
+    "peak ACL strain (simulation: finite-element knee": ("peak_acl_strain", 100.0),
+    "peak ACL strain (cadaveric robotic replay": ("peak_acl_strain", 100.0),
+    "peak ACL strain (in vivo": ("peak_acl_strain", 100.0),
+    "peak ACL force (simulation)": ("peak_acl_force", 1.0),
+    "time of peak ACL strain after initial contact": ("time_of_peak_acl_strain", 1.0),
+    "peak anterior tibial translation during landing": ("peak_anterior_tibial_translation", 1e3),
 }
 """Published quantity (prefix of the table's ``quantity``) -> (outcome field, factor to the
-table's unit). The equivalent ligament's strain stands in for the ACL's until the bundle knee
-exists (it is not the ACL's strain)."""
+table's unit). The ACL's strain, force and the tibia's translation are one knee's, from the
+tibia's quasi-static balance under the landing's knee loads
+(:mod:`kneelig.dynamics.knee_loading`)."""
 
 
 class PublishedValue:

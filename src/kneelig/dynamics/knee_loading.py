@@ -1,0 +1,284 @@
+r"""The four ligaments in a human landing: the tibia's quasi-static balance under the knee's loads.
+
+The human model's knee (:mod:`kneelig.dynamics.human_model`) is a hinge with a distraction
+coordinate; its tibia cannot slide forward. This module lets it, *quasi-statically*: at every
+sample of a landing it takes the loads that cross the knee from the integrated motion and finds
+the anterior position a [m] of the tibia (the frames and the sign of a are those of
+:mod:`kneelig.dynamics.knee`) at which the Lenhart et al. (2015) bundles
+(:mod:`kneelig.forces.bundles`), the tibial plateau's contact and the patellar tendon balance
+them. The tibia's own inertia along a is neglected (the bundles' stiffness over the millimetres
+of a sets a time scale far below the landing's), and the bundles' forces do not act back on the
+landing (one-way coupling; their moments about the knee are a few N m against hundreds from
+the muscles).
+
+The loads, per knee (the model lumps both legs: each knee carries half)
+----------------------------------------------------------------------
+- **The force across the knee** :math:`R` [N], on the tibia from the femur's side: minus the
+  force the shank exerts on the thigh-and-trunk subtree,
+  :math:`R = -m_{up}(\ddot c_{up} - g)`, from that subtree's mass and COM acceleration
+  (Pinocchio's subtree COMs), in the tibia's frame T: :math:`R_a` along X_T (anterior),
+  :math:`R_s` along Y_T (superior; a landing presses, :math:`R_s < 0`).
+- **The patellar tendon** carries the knee's extensor moment :math:`M` [N m] (net internal,
+  extensor positive, the joint muscles'):
+  :math:`F_{pt} = \max(M, 0) / r(\varphi)`, along :math:`(\sin\beta, \cos\beta)` in T, its angle to
+  the tibial axis falling linearly with flexion, :math:`\beta(\varphi) = \beta_0 (1 -
+  \varphi / \varphi_0)`: anterior (pulling the tibia forward) below :math:`\varphi_0`. A net
+  flexor moment is carried by no tendon here (the hamstrings are not modelled).
+- **The plateau** slopes posteriorly down by :math:`\alpha`; the femur presses on it with
+  :math:`N \ge 0` along its normal, which pushes the tibia by :math:`N (\sin\alpha, -\cos\alpha)`:
+  compression drives the tibia forward.
+- **The bundles** pull on the tibia by :math:`(Q_a, -Q_d)` at the pose (φ, a, 0)
+  (:func:`kneelig.dynamics.knee.knee_forces`, springs only), distraction held at zero as in the
+  anterior drawer.
+
+Balance along X_T and Y_T, with N eliminated:
+
+.. math::
+
+    N = \frac{F_{pt}\cos\beta - Q_d(a) - R_s}{\cos\alpha}, \qquad
+    Q_a(a) + N \sin\alpha + F_{pt} \sin\beta - R_a = 0,
+
+solved for a by bisection at every sample. Where N would be negative (the knee pulled apart)
+the contact is off, N = 0 and only the X_T balance is solved (the distraction that would follow
+is not modelled; :attr:`KneeLoading.contact` marks those samples).
+
+Constants (``kneelig.data``, ``human_model_constants.csv``, with their status)
+----------------------------------------------------------------------------
+==================  =========================================================  ========
+α                   5.7°: MRI, medial 5.66° and lateral 5.69° (Mas Matas et   excerpt
+                    al. 2021, Open J. Orthop. 11:233-248, n = 416)
+φ0                  60°: the tendon turns from anterior to posterior (DeFrate  excerpt
+                    et al. 2007, J. Biomech. 40(8):1716-1722)
+β0                  20° at full extension (van Eijden et al. 1985)             recalled
+r(φ)                47.1 mm at 10° to 31.5 mm at 50° of flexion, linear and    excerpt
+                    held outside: the effective quadriceps moment arm of
+                    males in vivo (PMC4662057), taken as the tendon's
+==================  =========================================================  ========
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import KneeligError
+from ..forces.bundles import KneeBundles
+from .knee import bundle_lengths, knee_forces
+
+if TYPE_CHECKING:
+    from .human_model import HumanLandingModel
+
+Array = NDArray[np.float64]
+
+PLATEAU_SLOPE = math.radians(5.7)
+"""α [rad]: the tibial plateau's posterior slope (Mas Matas et al. 2021, MRI mean)."""
+
+TENDON_ANGLE_EXTENDED = math.radians(20.0)
+"""β0 [rad]: the patellar tendon's anterior angle to the tibial axis at full extension
+(van Eijden et al. 1985, recalled)."""
+
+TENDON_ZERO_FLEXION = math.radians(60.0)
+"""φ0 [rad]: the flexion where the patellar tendon turns posterior (DeFrate et al. 2007)."""
+
+TENDON_MOMENT_ARM = ((math.radians(10.0), 0.0471), (math.radians(50.0), 0.0315))
+"""(flexion [rad], moment arm [m]) at the two ends of the in-vivo range (PMC4662057, males)."""
+
+SEARCH = 0.05
+"""The tibia's anterior position is searched within ±SEARCH [m] of the flexion centre."""
+
+BISECTIONS = 60
+"""Bisection steps: 2 SEARCH / 2^60 ≈ 1e-19 m."""
+
+
+def tendon_angle(flexion: ArrayLike) -> Array:
+    """β(φ) = β0 (1 - φ/φ0) [rad], the patellar tendon's anterior angle to the tibial axis."""
+    angle: Array = TENDON_ANGLE_EXTENDED * (
+        1.0 - np.asarray(flexion, dtype=float) / TENDON_ZERO_FLEXION
+    )
+    return angle
+
+
+def tendon_moment_arm(flexion: ArrayLike) -> Array:
+    """r(φ) [m]: linear between the two in-vivo points, held constant outside them."""
+    (x0, r0), (x1, r1) = TENDON_MOMENT_ARM
+    arm: Array = np.asarray(np.interp(np.asarray(flexion, dtype=float), [x0, x1], [r0, r1]))
+    return arm
+
+
+def tibial_balance(
+    bundles: KneeBundles,
+    flexion: ArrayLike,
+    anterior_load: ArrayLike,
+    axial_load: ArrayLike,
+    tendon_force: ArrayLike,
+    slope: float = PLATEAU_SLOPE,
+) -> tuple[Array, Array, Array]:
+    r"""The tibia's anterior position a [m] that balances the loads (module docstring).
+
+    Parameters
+    ----------
+    bundles
+        One knee's bundles.
+    flexion
+        φ [rad], shape (N,).
+    anterior_load, axial_load
+        :math:`R_a`, :math:`R_s` [N]: the force across the knee on the tibia in T, shape (N,).
+    tendon_force
+        :math:`F_{pt}` [N], >= 0, shape (N,).
+    slope
+        α [rad].
+
+    Returns
+    -------
+    anterior, contact_force, contact
+        a [m], N [N] (>= 0) and whether the plateau is in contact, each (N,).
+
+    Raises
+    ------
+    KneeligError
+        Where no a within ±:data:`SEARCH` balances the loads (the knee has lost its restraint).
+    """
+    phi = np.asarray(flexion, dtype=float)
+    r_a, r_s = np.asarray(anterior_load, dtype=float), np.asarray(axial_load, dtype=float)
+    f_pt = np.asarray(tendon_force, dtype=float)
+    beta = tendon_angle(phi)
+    tan, cos = math.tan(slope), math.cos(slope)
+    pull = f_pt * np.sin(beta) - r_a  # the loads' X_T part that does not depend on a
+    press = f_pt * np.cos(beta) - r_s  # N cos α + Q_d(a)
+
+    def ligaments(a: Array) -> tuple[Array, Array]:
+        pose = np.stack([phi, a, np.zeros_like(a)], axis=-1)
+        q = knee_forces(bundles, pose, np.zeros_like(pose))[0]
+        return q[..., 1], q[..., 2]
+
+    def solve(with_contact: Array) -> Array:
+        def residual(a: Array) -> Array:
+            q_a, q_d = ligaments(a)
+            return np.asarray(q_a + pull + np.where(with_contact, tan * (press - q_d), 0.0))
+
+        low, high = np.full(phi.shape, -SEARCH), np.full(phi.shape, SEARCH)
+        r_low, r_high = residual(low), residual(high)
+        lost = ~((r_low >= 0.0) & (r_high <= 0.0))
+        if np.any(lost):
+            i = int(np.flatnonzero(lost)[0])
+            raise KneeligError(
+                f"knee loading: the ligaments do not balance the knee's loads within "
+                f"{1e3 * SEARCH:g} mm of the joint centre at sample {i} (flexion "
+                f"{math.degrees(float(phi[i])):.1f}°, anterior load {float(r_a[i]):.0f} N, "
+                f"axial {float(r_s[i]):.0f} N, tendon {float(f_pt[i]):.0f} N)"
+            )
+        for _ in range(BISECTIONS):
+            middle = 0.5 * (low + high)
+            ahead = residual(middle) >= 0.0
+            low, high = np.where(ahead, middle, low), np.where(ahead, high, middle)
+        found: Array = 0.5 * (low + high)
+        return found
+
+    anterior = solve(np.ones(phi.shape, dtype=bool))
+    normal = (press - ligaments(anterior)[1]) / cos
+    apart = normal < 0.0
+    if np.any(apart):
+        anterior = np.where(apart, solve(~apart), anterior)
+        normal = np.where(apart, 0.0, (press - ligaments(anterior)[1]) / cos)
+    return anterior, np.maximum(normal, 0.0), ~apart
+
+
+def knee_joint_force(
+    model: HumanLandingModel, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
+) -> Array:
+    r"""The force across the knee on the tibia (both legs) [N]: (N, 2), world X anterior, Y up.
+
+    Minus the force the shank exerts on the thigh-and-trunk subtree through the knee's joints,
+    Pinocchio's RNEA joint force (``data.f``) of the distraction joint at (q, q̇, q̈) (N, 7),
+    turned into the world frame. By Newton's law on that subtree it equals
+    :math:`-m_{up}(\ddot c_{up} - g)` (the tests hold it so).
+    """
+    pm, data = model.pin_model, model.pin_data
+    joint = pm.getJointId("knee_ligament")
+    out = np.empty((np.shape(q)[0], 2))
+    rows = zip(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float), strict=True)
+    for i, (a, b, c) in enumerate(rows):
+        pin.rnea(pm, data, a, b, c)
+        local = data.f[joint].linear.copy()  # in the joint's frame
+        pin.forwardKinematics(pm, data, a)  # RNEA leaves oMi as it was
+        force = data.oMi[joint].rotation @ local
+        out[i] = (-force[0], -force[2])
+    return out
+
+
+@dataclass(frozen=True)
+class KneeLoading:
+    """One knee's ligaments through a landing (module docstring); every array is (N,) or (N, n).
+
+    Attributes
+    ----------
+    flexion
+        Knee flexion φ [rad].
+    anterior
+        The tibia's anterior position a [m] (from the flexion centre).
+    anterior_translation
+        a - a(t = 0) [m], > 0 forward: the translation since touchdown.
+    anterior_load, axial_load
+        :math:`R_a`, :math:`R_s` [N] on the tibia, in its frame.
+    tendon_force, contact_force
+        :math:`F_{pt}`, N [N].
+    contact
+        Whether the plateau is in contact.
+    strains, forces
+        Each bundle's strain [1] and spring force [N], (N, n) in the order of ``bundles.names``.
+    bundles
+        The knee.
+    """
+
+    flexion: Array
+    anterior: Array
+    anterior_translation: Array
+    anterior_load: Array
+    axial_load: Array
+    tendon_force: Array
+    contact_force: Array
+    contact: NDArray[np.bool_]
+    strains: Array
+    forces: Array
+    bundles: KneeBundles
+
+
+def knee_loading(
+    model: HumanLandingModel,
+    t: ArrayLike,
+    q: ArrayLike,
+    qd: ArrayLike,
+    qdd: ArrayLike,
+    bundles: KneeBundles,
+) -> KneeLoading:
+    """One knee's ligaments along a human-model trajectory (module docstring)."""
+    q = np.asarray(q, dtype=float)
+    flexion = model.joint_angles(q)[:, 1]
+    shank = model.segment_angles(q)[:, 0]
+    world = 0.5 * knee_joint_force(model, q, qd, qdd)  # one knee
+    anterior_axis = np.stack([np.cos(shank), -np.sin(shank)], axis=-1)
+    superior_axis = np.stack([np.sin(shank), np.cos(shank)], axis=-1)
+    r_a = np.sum(world * anterior_axis, axis=-1)
+    r_s = np.sum(world * superior_axis, axis=-1)
+    moment = 0.5 * model.joint_moments_along(t, q, qd)[:, 1]
+    tendon = np.maximum(moment, 0.0) / tendon_moment_arm(flexion)
+    anterior, normal, contact = tibial_balance(bundles, flexion, r_a, r_s, tendon)
+    lengths = bundle_lengths(bundles, flexion, anterior, 0.0)
+    return KneeLoading(
+        flexion=flexion,
+        anterior=anterior,
+        anterior_translation=anterior - anterior[0],
+        anterior_load=r_a,
+        axial_load=r_s,
+        tendon_force=tendon,
+        contact_force=normal,
+        contact=np.asarray(contact, dtype=bool),
+        strains=bundles.strain(lengths),
+        forces=bundles.spring_force(lengths),
+        bundles=bundles,
+    )

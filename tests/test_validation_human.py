@@ -50,3 +50,12 @@ def test_readme_shows_what_validate_prints(tmp_path, capsys) -> None:
         assert line in printed
     assert (tmp_path / "validation_grf.png").exists()
     assert (tmp_path / "validation_laxity.png").exists()
+
+
+def test_the_landings_anterior_tibial_translation_is_within_myers_and_its_acl_strain_a_miss(
+    rows,
+) -> None:
+    translation = [r for r in rows if r.quantity.startswith("peak anterior tibial translation")]
+    assert len(translation) == 2 and all(r.within for r in translation)  # held out, not fitted
+    acl = [r for r in rows if r.quantity.startswith("peak ACL strain") and r.within is not None]
+    assert acl and all(r.model > r.high for r in acl)  # reported in the README, not hidden

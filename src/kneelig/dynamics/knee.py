@@ -168,17 +168,40 @@ def bundle_length_derivatives(
     acting on the tibia, and L̇ = ∂L/∂q · q̇. A bundle of zero length has no direction; its
     derivatives are NaN.
     """
+    return _lengths_and_derivatives(bundles, flexion, anterior, distraction)[1]
+
+
+def bundle_spring_forces(
+    bundles: KneeBundles,
+    flexion: ArrayLike,
+    anterior: ArrayLike = 0.0,
+    distraction: ArrayLike = 0.0,
+) -> Array:
+    """Each bundle's spring on the tibia's (φ, a, d), −F_s ∂L/∂q, shape S + (n, 3) [N m, N, N].
+
+    The static part of :func:`knee_forces`, bundle by bundle (no dampers): sum over the bundles
+    for the knee's generalized force.
+    """
+    lengths, slopes = _lengths_and_derivatives(bundles, flexion, anterior, distraction)
+    return -bundles.spring_force(lengths)[..., None] * slopes
+
+
+def _lengths_and_derivatives(
+    bundles: KneeBundles, flexion: ArrayLike, anterior: ArrayLike, distraction: ArrayLike
+) -> tuple[Array, Array]:
+    """:func:`bundle_lengths` and :func:`bundle_length_derivatives` from one pass."""
     phi = _pose(flexion, anterior, distraction)[0]
     points = femoral_points_in_tibia(bundles, flexion, anterior, distraction)
     span = points - bundles.tibia
+    lengths = np.hypot(span[..., 0], span[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = span / np.hypot(span[..., 0], span[..., 1])[..., None]
+        u = span / lengths[..., None]
     c, s = np.cos(phi)[..., None], np.sin(phi)[..., None]
     fx, fy = bundles.femur[:, 0], bundles.femur[:, 1]
     # d/dφ of R(φ) f = J R(φ) f = (-(s fx + c fy), c fx - s fy)
     turn_x, turn_y = -(s * fx + c * fy), c * fx - s * fy
     d_phi = u[..., 0] * turn_x + u[..., 1] * turn_y
-    return np.stack([d_phi, -u[..., 0], u[..., 1]], axis=-1)
+    return lengths, np.stack([d_phi, -u[..., 0], u[..., 1]], axis=-1)
 
 
 def knee_forces(
@@ -207,8 +230,7 @@ def knee_forces(
     """
     pose, rates = np.asarray(pose, dtype=float), np.asarray(rates, dtype=float)
     phi, a, d = pose[..., 0], pose[..., 1], pose[..., 2]
-    lengths = bundle_lengths(bundles, phi, a, d)
-    slopes = bundle_length_derivatives(bundles, phi, a, d)  # (..., n, 3)
+    lengths, slopes = _lengths_and_derivatives(bundles, phi, a, d)  # (..., n), (..., n, 3)
     speeds = np.einsum("...ij,...j->...i", slopes, rates)
     force = bundles.force(lengths, speeds)
     generalized = -np.einsum("...i,...ij->...j", force, slopes)

@@ -27,9 +27,9 @@ The loads, per knee (the model lumps both legs: each knee carries half)
 - **The plateau** slopes posteriorly down by :math:`\alpha`; the femur presses on it with
   :math:`N \ge 0` along its normal, which pushes the tibia by :math:`N (\sin\alpha, -\cos\alpha)`:
   compression drives the tibia forward.
-- **The bundles** pull on the tibia by :math:`(Q_a, -Q_d)` at the pose (φ, a, 0)
-  (:func:`kneelig.dynamics.knee.knee_forces`, springs only), distraction held at zero as in the
-  anterior drawer.
+- **The bundles** pull on the tibia by :math:`(Q_a, -Q_d)` at the pose (φ, a, 0), their springs
+  only (:func:`kneelig.dynamics.knee.bundle_spring_forces`), distraction held at zero as in
+  the anterior drawer.
 
 Balance along X_T and Y_T, with N eliminated:
 
@@ -68,7 +68,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KneeligError
 from ..forces.bundles import KneeBundles
-from .knee import bundle_lengths, knee_forces
+from .knee import bundle_lengths, bundle_spring_forces
 
 if TYPE_CHECKING:
     from .human_model import HumanLandingModel
@@ -152,8 +152,7 @@ def tibial_balance(
     press = f_pt * np.cos(beta) - r_s  # N cos α + Q_d(a)
 
     def ligaments(a: Array) -> tuple[Array, Array]:
-        pose = np.stack([phi, a, np.zeros_like(a)], axis=-1)
-        q = knee_forces(bundles, pose, np.zeros_like(pose))[0]
+        q = np.sum(bundle_spring_forces(bundles, phi, a, 0.0), axis=-2)
         return q[..., 1], q[..., 2]
 
     def solve(with_contact: Array) -> Array:

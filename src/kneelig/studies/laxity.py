@@ -45,7 +45,7 @@ from scipy.optimize import brentq
 from .. import _checks, data
 from ..body.human import HumanParameters
 from ..body.parameters import Parameters
-from ..dynamics.knee import bundle_length_derivatives, bundle_lengths, subject_bundles
+from ..dynamics.knee import bundle_lengths, bundle_spring_forces, subject_bundles
 from ..errors import KneeligError
 from ..forces.bundles import KneeBundles
 from .validation import PublishedValue
@@ -95,9 +95,7 @@ class DrawerResult:
 
 def _anterior_forces(knee: KneeBundles, flexion: float, anterior: float) -> np.ndarray:
     """Each bundle's generalized force on a, :math:`F_i u_{x,i}` [N] (< 0: holds the tibia back)."""
-    lengths = bundle_lengths(knee, flexion, anterior, 0.0)
-    slopes = bundle_length_derivatives(knee, flexion, anterior, 0.0)
-    return -knee.spring_force(lengths) * slopes[..., 1]
+    return bundle_spring_forces(knee, flexion, anterior, 0.0)[..., 1]
 
 
 def _balance(knee: KneeBundles, flexion: float, force: float, start: float) -> float:

@@ -454,8 +454,13 @@ def _sweep(args: argparse.Namespace) -> int:
     shown["peak_acl_strain_pct"] = np.round(100.0 * shown["peak_acl_strain"], 4)
     worst = shown.sort_values("peak_ligament_strain", ascending=False).head(5)
     print("highest peak ligament strain (angles in rad, and in deg in the *_deg columns):")
-    columns = [*table, "peak_ligament_strain_pct", "peak_acl_strain_pct", "peak_grf_bw"]
-    columns.append("recovered")
+    columns = [
+        *table,
+        "peak_ligament_strain_pct",
+        "peak_acl_strain_pct",
+        "peak_grf_bw",
+        "recovered",
+    ]
     print(worst[columns].to_string())
     return 0
 

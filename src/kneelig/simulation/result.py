@@ -276,22 +276,7 @@ class SimulationResult:
         knee flexion and equivalent-ligament x (:func:`kneelig.ligament_strains`), with no
         anterior translation.
         """
-        from ..dynamics.human_model import HumanLandingModel
-        from ..dynamics.knee import bundle_lengths, subject_bundles
-        from ..dynamics.knee_loading import knee_loading
-
-        knee = subject_bundles(self.model.parameters)
-        if isinstance(self.model, HumanLandingModel):
-            loading = knee_loading(self.model, self.t, self.q, self.qd, self._accelerations, knee)
-            strains, forces = loading.strains, loading.forces
-            anterior = loading.anterior_translation
-        else:
-            lengths = bundle_lengths(knee, self.knee_flexion, 0.0, self.distraction)
-            strains, forces = knee.strain(lengths), knee.spring_force(lengths)
-            anterior = np.zeros(self.t.size)
-        return KneeLigamentStates(
-            knee, _read_only(strains), _read_only(forces), _read_only(anterior)
-        )
+        return self._knee_states(slice(None))
 
     def ligament_window(self, start: int, stop: int) -> tuple[KneeBundles, Array, Array, Array]:
         """(knee, strains, forces, anterior translation since ``start``), samples start..stop.
@@ -299,27 +284,39 @@ class SimulationResult:
         :attr:`knee_ligaments`' values, computed for just those samples when they are not
         cached yet (the human model's balance costs a bisection a sample).
         """
-        from ..dynamics.human_model import HumanLandingModel
+        window = slice(start, stop + 1)
+        if "knee_ligaments" in self.__dict__:
+            cached = self.knee_ligaments
+            moved = cached.anterior_translation[window] - cached.anterior_translation[start]
+            return cached.bundles, cached.strains[window], cached.forces[window], moved
+        states = self._knee_states(window)
+        return states.bundles, states.strains, states.forces, states.anterior_translation
 
-        if "knee_ligaments" in self.__dict__ or not isinstance(self.model, HumanLandingModel):
-            states = self.knee_ligaments
-            window = slice(start, stop + 1)
-            moved = states.anterior_translation[window] - states.anterior_translation[start]
-            return states.bundles, states.strains[window], states.forces[window], moved
-        from ..dynamics.knee import subject_bundles
+    def _knee_states(self, window: slice) -> KneeLigamentStates:
+        """:attr:`knee_ligaments` of the samples in ``window``, translation since its first."""
+        from ..dynamics.human_model import HumanLandingModel
+        from ..dynamics.knee import bundle_lengths, subject_bundles
         from ..dynamics.knee_loading import knee_loading
 
         knee = subject_bundles(self.model.parameters)
-        window = slice(start, stop + 1)
-        loading = knee_loading(
-            self.model,
-            self.t[window],
-            self.q[window],
-            self.qd[window],
-            self._accelerations[window],
-            knee,
+        if isinstance(self.model, HumanLandingModel):
+            loading = knee_loading(
+                self.model,
+                self.t[window],
+                self.q[window],
+                self.qd[window],
+                self._accelerations[window],
+                knee,
+            )
+            strains, forces = loading.strains, loading.forces
+            anterior = loading.anterior_translation
+        else:
+            lengths = bundle_lengths(knee, self.knee_flexion[window], 0.0, self.distraction[window])
+            strains, forces = knee.strain(lengths), knee.spring_force(lengths)
+            anterior = np.zeros(lengths.shape[0])
+        return KneeLigamentStates(
+            knee, _read_only(strains), _read_only(forces), _read_only(anterior)
         )
-        return knee, loading.strains, loading.forces, loading.anterior_translation
 
     @property
     def anterior_tibial_translation(self) -> Array:

@@ -70,21 +70,28 @@ def opensim_slider(knee: KneeBundles):
             osim.Vec3(0.0),
         )
         model.addJoint(joint)
-        ligament = osim.Blankevoort1991Ligament(
-            bundle.name,
-            model.getGround(),
-            osim.Vec3(0.0),
-            body,
-            osim.Vec3(0.0),
-            bundle.stiffness,
-            bundle.slack_length,
-        )
-        ligament.set_transition_strain(bundle.transition_strain)
-        ligament.set_damping_coefficient(bundle.damping)
-        model.addForce(ligament)
         joints.append(joint)
-        ligaments.append(ligament)
+        ligaments.append(_add_ligament(model, bundle, body, (0.0, 0.0), (0.0, 0.0)))
     return model, model.initSystem(), joints, ligaments
+
+
+def _add_ligament(model, bundle, body, on_ground, on_body):
+    """``bundle`` as a Blankevoort1991Ligament from ground's point ``on_ground`` (x, y) to
+    ``body``'s point ``on_body``, with the bundle's parameters, added to ``model``."""
+    osim = pytest.importorskip("opensim")
+    ligament = osim.Blankevoort1991Ligament(
+        bundle.name,
+        model.getGround(),
+        osim.Vec3(on_ground[0], on_ground[1], 0.0),
+        body,
+        osim.Vec3(on_body[0], on_body[1], 0.0),
+        bundle.stiffness,
+        bundle.slack_length,
+    )
+    ligament.set_transition_strain(bundle.transition_strain)
+    ligament.set_damping_coefficient(bundle.damping)
+    model.addForce(ligament)
+    return ligament
 
 
 def opensim_knee(knee: KneeBundles):
@@ -102,19 +109,7 @@ def opensim_knee(knee: KneeBundles):
     model.addJoint(joint)
     ligaments = []
     for bundle in knee:
-        ligament = osim.Blankevoort1991Ligament(
-            bundle.name,
-            model.getGround(),
-            osim.Vec3(bundle.femur[0], bundle.femur[1], 0.0),
-            tibia,
-            osim.Vec3(bundle.tibia[0], bundle.tibia[1], 0.0),
-            bundle.stiffness,
-            bundle.slack_length,
-        )
-        ligament.set_transition_strain(bundle.transition_strain)
-        ligament.set_damping_coefficient(bundle.damping)
-        model.addForce(ligament)
-        ligaments.append(ligament)
+        ligaments.append(_add_ligament(model, bundle, tibia, bundle.femur, bundle.tibia))
     return model, model.initSystem(), joint, ligaments
 
 

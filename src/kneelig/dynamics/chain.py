@@ -14,7 +14,8 @@ torques, one ``pinocchio.aba`` call.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+import operator
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -83,6 +84,14 @@ class ChainModel:
     def state_derivative(self, t: float, y: Array) -> Array:  # pragma: no cover - abstract
         """dy/dt of the integrated state [q, qd, W_in, W_diss]."""
         raise NotImplementedError
+
+    def jacobian_function(self) -> Callable[[float, Array], Array] | None:
+        """∂ẏ/∂y of :meth:`state_derivative` as a function of (t, y), or None.
+
+        None (the paper's model): the implicit integrators difference the right-hand side
+        themselves.
+        """
+        return None
 
     def reference_state_derivative(self, t: float, y: Array) -> Array:  # pragma: no cover
         """The readable :meth:`state_derivative`."""
@@ -177,27 +186,96 @@ class ChainModel:
         return np.concatenate([q, qd, [0.0, 0.0]])
 
 
+JACOBIAN_STEP = 1.5e-8
+"""The relative step of the Jacobian's forward differences, about √(machine epsilon) [1]."""
+
+
 class JointSpaceDynamics:
     r"""The fast right-hand side of a chain whose coordinates are Pinocchio's joint coordinates.
 
     :math:`\tau = Q = \sum` the elements' kernels, :math:`\ddot q = ABA(q, \dot q, \tau)`,
-    and the powers summed, on preallocated buffers (no per-call force arrays).
+    and the powers summed, on preallocated buffers (no per-call force arrays); and its
+    Jacobian (:meth:`state_jacobian`) for the implicit integrators.
     """
 
     def __init__(
         self, pin_model: pin.Model, pin_data: pin.Data, elements: Sequence[ForceElement]
     ) -> None:
-        self.size = int(pin_model.nv)
-        self.kernels = model_kernels(elements, self.size)
+        self.size = n = int(pin_model.nv)
+        none = (0.0,) * (n + 2)
+        self.kernels = model_kernels(elements, n) or (lambda t, s: none,)  # no elements: Q = 0
         self._pin_model, self._pin_data, self._aba = pin_model, pin_data, pin.aba
-        self._array, self._concatenate = np.array, np.concatenate
+        self._array, self._concatenate, self._add = np.array, np.concatenate, operator.add
+        reads = [e.coordinates_read(n) for e in elements]
+        self._readers = tuple(
+            tuple(i for i, r in enumerate(reads) if r is None or j in r) for j in range(n)
+        )
+        """For each coordinate j, the kernels (by index) whose law reads q_j or q̇_j."""
+        self._lower = np.tril(np.ones((n, n), dtype=bool), -1)
+        self._jacobian = np.zeros((2 * n + 2, 2 * n + 2))
+        self._jacobian[:n, n : 2 * n] = np.eye(n)
+
+    def _totals(self, t: float, s: list[float]) -> list[float]:
+        """The kernels' outputs summed: [Q_1 .. Q_n, P_in, P_diss]."""
+        kernels, add = iter(self.kernels), self._add
+        totals: Iterable[float] = next(kernels)(t, s)
+        for kernel in kernels:
+            totals = map(add, totals, kernel(t, s))
+        return list(totals)
 
     def state_derivative(self, t: float, y: Array) -> Array:
         """dy/dt of y = [q, qd, W_in, W_diss], shape (2 n + 2,): [qd, q̈, ΣP_in, ΣP_diss]."""
         n = self.size
-        s = y.tolist()
-        totals = list(map(sum, zip(*[kernel(t, s) for kernel in self.kernels], strict=True)))
+        totals = self._totals(t, y.tolist())
         qdd = self._aba(
             self._pin_model, self._pin_data, y[:n], y[n : 2 * n], self._array(totals[:n])
         )
         return self._concatenate((y[n : 2 * n], qdd, totals[n:]))
+
+    def state_jacobian(self, t: float, y: Array) -> Array:
+        r"""∂ẏ/∂y of :meth:`state_derivative`, shape (2 n + 2, 2 n + 2).
+
+        .. math::
+
+            \frac{\partial \dot y}{\partial y} = \begin{pmatrix}
+                0 & I & 0 \\
+                \partial_q ABA + M^{-1} \partial_q Q & \partial_{\dot q} ABA + M^{-1}
+                    \partial_{\dot q} Q & 0 \\
+                \partial_q P & \partial_{\dot q} P & 0
+            \end{pmatrix},
+
+        with ABA's partial derivatives at fixed τ and :math:`M^{-1}` from Pinocchio
+        (``computeABADerivatives``), and the force elements' :math:`\partial Q` and
+        :math:`\partial P = \partial (P_{in}, P_{diss})` by forward differences of their
+        kernels (step :data:`JACOBIAN_STEP` × max(|y_j|, 1)), each element only along the
+        coordinates it reads (:meth:`~kneelig.forces.ForceElement.coordinates_read`). Exact up
+        to those differences; the integrators need it only for their Newton iterations, so
+        it sets their cost, not their accuracy.
+        """
+        n, kernels, add, sub = self.size, self.kernels, self._add, operator.sub
+        s = y.tolist()
+        base = [kernel(t, s) for kernel in kernels]
+        none = [0.0] * (n + 2)
+        rows, steps = [], []  # row j: the kernels' change along y_j, and the step
+        for j in range(2 * n):
+            value = s[j]
+            step = JACOBIAN_STEP * max(abs(value), 1.0)
+            s[j] = value + step
+            change: Iterable[float] | None = None
+            for i in self._readers[j % n]:
+                difference = map(sub, kernels[i](t, s), base[i])
+                change = difference if change is None else map(add, change, difference)
+            s[j] = value
+            rows.append(none if change is None else list(change))
+            steps.append(step)
+        forces = np.array(rows).T / np.array(steps)  # ∂(Q, P_in, P_diss)/∂(q, q̇)
+        tau = self._array([sum(q_j) for q_j in zip(*base, strict=True)][:n])
+        d_q, d_v, m_inv = pin.computeABADerivatives(
+            self._pin_model, self._pin_data, y[:n], y[n : 2 * n], tau
+        )
+        m_inv = np.where(self._lower, m_inv.T, m_inv)  # from its upper triangle, as Pinocchio's
+        jacobian = self._jacobian.copy()  # its first n rows: [0, I, 0]
+        jacobian[n : 2 * n, :n] = d_q + m_inv @ forces[:n, :n]
+        jacobian[n : 2 * n, n : 2 * n] = d_v + m_inv @ forces[:n, n:]
+        jacobian[2 * n :, : 2 * n] = forces[n:]
+        return jacobian

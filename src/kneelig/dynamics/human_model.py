@@ -28,7 +28,7 @@ knee ligament and the bone contact on d. The ground reaction is the contact's fo
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 import pinocchio as pin
@@ -130,6 +130,10 @@ class HumanLandingModel(ChainModel):
     def state_derivative(self, t: float, y: Array) -> Array:
         """dy/dt of y = [q, qd, W_in, W_diss] (16,), the kernels' fast path; not checked."""
         return self._fast.state_derivative(t, y)
+
+    def jacobian_function(self) -> Callable[[float, Array], Array]:
+        """:meth:`JointSpaceDynamics.state_jacobian` of this model's fast path."""
+        return self._fast.state_jacobian
 
     def reference_state_derivative(self, t: float, y: Array) -> Array:
         """The readable :meth:`state_derivative`: the elements' laws summed, one ABA."""

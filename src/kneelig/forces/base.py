@@ -97,6 +97,15 @@ class ForceElement(abc.ABC):
         """
         return None
 
+    def coordinates_read(self, size: int) -> tuple[int, ...] | None:
+        """The indices i whose q_i or q̇_i the element's law reads, or None (all of them).
+
+        A model's Jacobian (:meth:`kneelig.dynamics.chain.JointSpaceDynamics.state_jacobian`)
+        differentiates an element only along the coordinates it reads; the tests hold each
+        element's law unchanged by the ones it does not list. Default None.
+        """
+        return None
+
     def check_states(self, size: int) -> Sequence[tuple[float, ArrayLike, ArrayLike]]:
         """Extra (t [s], q, qd) states at which :func:`check_kernel` compares kernel and law.
 

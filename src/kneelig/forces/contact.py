@@ -191,6 +191,10 @@ class BoneContact(ArrayLaw):
             states.append((0.0, q, qd))
         return states
 
+    def coordinates_read(self, size: int) -> tuple[int, ...]:
+        """Its coordinate alone: x (paper's model) or the distraction d (human model)."""
+        return (self.coordinate,)
+
     def kernel(self, size: int) -> Kernel:
         """Q_x = F_c and P_diss = (F_c - k_c δ^n) δ̇ for δ = -x > 0, on plain floats.
 

@@ -141,6 +141,10 @@ class GroundContact(ArrayLaw):
         return np.asarray(np.sum(damper + slip, axis=-1))
 
     # -- the same law on plain floats ------------------------------------------------------------
+    def coordinates_read(self, size: int) -> tuple[int, ...]:
+        """The foot's pose alone: the base's x, z and pitch φ (q_0, q_1, q_2)."""
+        return (0, 1, 2)
+
     def kernel(self, size: int) -> Kernel:
         """The law above on plain floats, for the integrator (see :mod:`kneelig.forces.base`)."""
         require_size(self, size, 7, "human model")

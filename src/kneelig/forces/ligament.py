@@ -197,6 +197,10 @@ class Ligament(ArrayLaw):
         """c_L ẋ² [W]."""
         return self.damping * np.asarray(qd)[..., self.coordinate] ** 2
 
+    def coordinates_read(self, size: int) -> tuple[int, ...]:
+        """Its coordinate alone: x (paper's model) or the distraction d (human model)."""
+        return (self.coordinate,)
+
     def kernel(self, size: int) -> Kernel:
         """Q_x = -(F_e(x / L0) + c_L ẋ) and P_diss = c_L ẋ² on plain floats."""
         rest_length, e_l = self.rest_length, self.strain_level  # L0 [m], e_l [1]

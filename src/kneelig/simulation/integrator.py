@@ -45,6 +45,9 @@ SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 """``solve_ivp`` methods kneelig accepts."""
 
 METHODS = (*SOLVE_IVP_METHODS, "odeint", "RK4")
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA", "odeint")
+"""The methods that take the model's Jacobian (:meth:`ChainModel.jacobian_function`), where it
+has one (the human model); otherwise they difference the right-hand side themselves."""
 """All methods: the solve_ivp ones, ODEPACK's LSODA through ``odeint``, and the paper's
 fixed-step classic Runge-Kutta."""
 
@@ -99,7 +102,12 @@ def augmented_state(q: Array, qd: Array) -> Array:
 
 
 def _odeint(
-    rhs: Callable[[float, Array], Array], y0: Array, times: Array, rtol: float, atol: float
+    rhs: Callable[[float, Array], Array],
+    y0: Array,
+    times: Array,
+    rtol: float,
+    atol: float,
+    jacobian: Callable[[float, Array], Array] | None = None,
 ) -> tuple[Array, int, str]:
     """ODEPACK's LSODA through :func:`scipy.integrate.odeint`: (ys at ``times``, nfev, message).
 
@@ -117,6 +125,7 @@ def _odeint(
             rtol=rtol,
             atol=atol,
             tcrit=grid[-1:],
+            Dfun=jacobian,
             mxstep=ODEINT_MAX_STEPS,
             full_output=True,
             tfirst=True,
@@ -338,18 +347,20 @@ def simulate(
     lean = method == "LSODA" and lsoda_stepping.available()
     # the lean LSODA checks the cap and the overflow itself, per step
     rhs = state_derivative(model) if lean else _guarded(state_derivative(model), cap)
+    jacobian = model.jacobian_function() if method in IMPLICIT_METHODS else None
     if lean:
         ys, evaluations, _, message = lsoda_stepping.integrate(
-            rhs, y0, t_end, times, rtol=rtol, atol=atol, max_evaluations=cap
+            rhs, y0, t_end, times, rtol=rtol, atol=atol, max_evaluations=cap, jacobian=jacobian
         )
     elif method == "RK4":
         ys, evaluations = _classic_rk4(rhs, y0, times, step)
         message = f"classic RK4 with fixed steps <= {step:g} s finished"
     elif method == "odeint":
-        ys, evaluations, message = _odeint(rhs, y0, times, rtol, atol)
+        ys, evaluations, message = _odeint(rhs, y0, times, rtol, atol, jacobian)
     else:
+        options = {} if jacobian is None else {"jac": jacobian}
         solution = solve_ivp(
-            rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol
+            rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol, **options
         )
         if solution.status < 0:
             t_failed = float(np.asarray(solution.t)[-1]) if len(solution.t) else 0.0

@@ -103,7 +103,8 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
         self._iwork: NDArray[np.int32] = integrator.iwork
         self._fun_raw = fun
         self.y = np.array(self.y, dtype=float)  # LSODA works on it in place: not the caller's y0
-        self._no_jacobian = lambda: None
+        jacobian = options.get("jac")
+        self._jacobian = (lambda: None) if jacobian is None else jacobian
         self._history = history
         self._outputs: list[float] = history.times[history.times > t0].tolist()[::-1]  # pending
         self._next_output = self._outputs[-1] if self._outputs else math.inf
@@ -120,7 +121,7 @@ class _LeanLSODA(LSODA):  # type: ignore[misc]  # SciPy is untyped
             raise RuntimeError("Attempt to step on a failed or finished solver.")
         integrator, iwork, history = self._integrator, self._iwork, self._history
         t_old = self.t
-        y, t = integrator.run(self._fun_raw, self._no_jacobian, self.y, t_old, self.t_bound, (), ())
+        y, t = integrator.run(self._fun_raw, self._jacobian, self.y, t_old, self.t_bound, (), ())
         history.t_reached = t
         if not integrator.success:
             self.status = "failed"
@@ -219,6 +220,7 @@ def integrate(
     rtol: float,
     atol: float,
     max_evaluations: int | None,
+    jacobian: Callable[[float, Array], Array] | None = None,
 ) -> tuple[Array, int, int, str]:
     """Integrate ``dy/dt = rhs(t, y)`` from ``y0`` at t = 0 with ``solve_ivp`` and LSODA.
 
@@ -236,6 +238,9 @@ def integrate(
         LSODA's tolerances.
     max_evaluations
         Cap on the evaluations of ``rhs`` (None: none), checked after each step.
+    jacobian
+        ``J(t, y) -> ∂(dy/dt)/∂y`` (n, n), or None: LSODA differences ``rhs`` itself (its
+        Jacobians then cost n evaluations each, counted in the evaluations).
 
     Returns
     -------
@@ -251,10 +256,12 @@ def integrate(
     """
     cap = math.inf if max_evaluations is None else float(max_evaluations)
     history = _History(times=times, max_evaluations=cap)
+    options = {} if jacobian is None else {"jac": jacobian}
     try:
         solution = solve_ivp(
-            rhs, (0.0, t_end), y0, method=_LeanLSODA, rtol=rtol, atol=atol, history=history
-        )
+            rhs, (0.0, t_end), y0, method=_LeanLSODA, rtol=rtol, atol=atol, history=history,
+            **options,
+        )  # fmt: skip
     except OverflowError:
         raise IntegrationError.overflow(history.t_reached) from None
     if solution.status < 0:

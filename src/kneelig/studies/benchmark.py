@@ -460,16 +460,23 @@ def run(*, quick: bool = False, repeats: int | None = None) -> BenchmarkReport:
 
 
 def time_human_landing(t_end: float, repeats: int = 5) -> tuple[float, int]:
-    """Median time [ms] and evaluations of a human-model landing from 0.45 m (``t_end`` [s])."""
-    from ..body.human import HumanParameters
-    from ..simulation.landing import simulate_landing
+    """Median time [ms] and evaluations of a human-model landing from 0.45 m (``t_end`` [s]).
 
-    parameters = HumanParameters.physiological()
-    simulate_landing(parameters, 0.45, t_end=min(t_end, 0.01))  # warm-up
+    As for the paper's landing (:func:`time_landings`), the model is built before the clock
+    starts and each repeat times :func:`~kneelig.simulate` from the touchdown state alone.
+    """
+    from ..body.human import HumanParameters
+    from ..dynamics.human_model import HumanLandingModel
+    from ..simulation.human_landing import landing_model, touchdown_state
+
+    model = HumanLandingModel(HumanParameters.physiological())
+    q0, qd0 = touchdown_state(model, 0.45)
+    landing = landing_model(model, q0)
+    simulate(landing, q0, qd0, min(t_end, 0.01), check_plausibility=False)  # warm-up
     seconds, nfev = [], 0
     for _ in range(repeats):
         start = time.perf_counter()
-        nfev = simulate_landing(parameters, 0.45, t_end=t_end, check_plausibility=False).nfev
+        nfev = simulate(landing, q0, qd0, t_end, check_plausibility=False).nfev
         seconds.append(time.perf_counter() - start)
     return statistics.median(seconds) * 1e3, nfev
 

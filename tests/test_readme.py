@@ -144,17 +144,19 @@ def test_readme_human_injury_map_numbers() -> None:
     worst = frame.loc[strain.idxmax()]
     knee, trunk = np.rad2deg([worst.knee_flexion, worst.trunk_angle])
     assert f"highest at {knee:.0f}° of knee flexion and {trunk:.0f}° of trunk lean" in text
-    times = 1e3 * frame.time_of_peak_acl_strain
+    stand = frame[frame.recovered]
+    assert f"{len(stand)} of the 28 landings stand up again" in text
+    assert (stand.index == frame.index[frame.implausible == ""]).all()  # the others leave bounds
+    standing = 100 * stand.peak_acl_strain
+    assert f"the strain spans {standing.min():.1f}–{standing.max():.1f} %" in text
+    times = 1e3 * stand.time_of_peak_acl_strain
     assert f"{times.min():.0f}–{times.max():.0f} ms after touchdown" in text
-    assert f"{int(frame.recovered.sum())} of the 28 landings stand up again" in text
     from scipy.stats import spearmanr
 
     table = frame.pivot(index="knee_flexion", columns="trunk_angle", values="peak_acl_strain")
     rho = [spearmanr(table.index, table[trunk_angle])[0] for trunk_angle in table.columns]
-    assert np.allclose(rho[:3], -1.0)  # falls with knee flexion at trunk angles 10-30°
-    assert np.argmax(table.to_numpy()[:, 3]) == 2  # at 40°, highest at 15° of knee flexion
-    straight = table.to_numpy()[:4]  # 5-20° of knee flexion: falls with trunk lean
-    assert np.all(np.diff(straight, axis=1) < 0.0)
+    assert f"Spearman ρ from {max(rho):.2f} to {min(rho):.2f}".replace("-", "−") in text
+    assert all(round(np.rad2deg(table[c].idxmax())) == 15 for c in table.columns[:3])
 
 
 def test_readme_custom_element_output_matches_the_example() -> None:

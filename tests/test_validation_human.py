@@ -31,17 +31,18 @@ def test_calibration_reproduces_the_constants() -> None:
 
 def test_calibration_refuses_a_grid_where_nothing_stands_up() -> None:
     with pytest.raises(kneelig.KneeligError, match="no candidate"):
-        validation.calibrate(grid=((math.radians(67.5),), (0.09,)))  # falls at 0.3 m
+        validation.calibrate(grid=((math.radians(90.0),), (0.11,)))  # does not stand up
 
 
-def test_no_row_is_within_its_range_and_the_readme_says_so(rows) -> None:
-    assert not any(r.within for r in rows)  # reported in the README, not hidden
+def test_one_row_is_within_its_range_and_the_readme_says_so(rows) -> None:
+    within = [r for r in rows if r.within]  # the others are reported in the README, not hidden
+    assert [(r.source, r.quantity) for r in within] == [("Taylor2011", "peak ACL strain (in vivo)")]
     text = " ".join(README.read_text().split())
-    assert "none of the 13 published ranges holds the model's value" in text
+    assert "one of the 13 published ranges holds the model's value" in text
     calibrated = [r for r in rows if r.calibrated]
     assert len(calibrated) == 4 and all(abs(r.relative_difference) < 0.25 for r in calibrated)
-    assert "within 22 % of Zhang (2000)" in text
-    assert max(abs(r.relative_difference) for r in calibrated) == pytest.approx(0.22, abs=0.005)
+    assert "within 21 % of Zhang (2000)" in text
+    assert max(abs(r.relative_difference) for r in calibrated) == pytest.approx(0.21, abs=0.005)
 
 
 def test_the_reported_misses_are_misses(rows) -> None:
@@ -74,9 +75,10 @@ def test_readme_shows_what_validate_prints(tmp_path, capsys) -> None:
 
 def test_the_landings_tibial_translation_and_acl_strain_are_reported_misses(rows) -> None:
     translation = [r for r in rows if r.quantity.startswith("peak anterior tibial translation")]
-    assert len(translation) == 2 and all(r.model > r.high for r in translation)  # not fitted
+    assert len(translation) == 2 and all(r.model < r.low for r in translation)  # not fitted
     acl = [r for r in rows if r.quantity.startswith("peak ACL strain") and r.within is not None]
-    assert acl and all(r.model > r.high for r in acl)  # reported in the README, not hidden
+    missed = [r for r in acl if r.source != "Taylor2011"]  # Taylor's wide range holds it
+    assert missed and all(r.model > r.high for r in missed)  # reported in the README
 
 
 def test_the_readme_states_the_ligaments_misses(rows) -> None:

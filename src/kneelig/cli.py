@@ -850,9 +850,11 @@ def _validate(args: argparse.Namespace) -> int:
     print("kneelig: the human model against published drop landings (kneelig.data)")
     print(validation.table(rows))
     counts = validation.summary(rows)
+    verb = "holds" if counts["within"] == 1 else "hold"
     print(
-        f"\n{counts['within']} of the {counts['ranges']} published ranges hold the model's value; "
-        f"{counts['held_out_within']} of the {counts['held_out_ranges']} it was not fitted to"
+        f"\n{counts['within']} of the {counts['ranges']} published ranges {verb} the model's "
+        f"value; {counts['held_out_within']} of the {counts['held_out_ranges']} it was not "
+        "fitted to"
     )
     results = validation.landings()
     for height, result in results.items():

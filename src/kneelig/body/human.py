@@ -18,9 +18,11 @@ joint strength              T = 2 c1 m g h; c1 = 0.095 ankle, 0.163 knee, 0.161 
                             hip (young men, isometric, at the optimal angle)
 gravity support             the segments' weight about each joint, held             structure
 reflex delay                0.04 s (voluntary EMD of the knee extensors, 38.7 ms)  [Z]
-landing posture, time       knee = hip flexion 65°, reached in 0.09 s (ankle 5°)    calibrated
+landing posture, time       knee = hip flexion 80°, reached in 0.09 s (ankle 5°)    calibrated
                             (:data:`CALIBRATED`, see kneelig.validation)
 landing stiffness, damping  0.1 m g h; 0.01 / 0.15 / 0.10 m g h s                   choice
+extensors only (knee, hip)  no net flexor drive while landing (smooth clamp of      structure,
+                            width 0.02 T), faded out along the recovery              choice
 standing stiff., damping    0.2 m g h; 0.1 m g h s (gravity support: no m g l       choice [S]
                             bound to clear, Winter 1998)
 recovery                    from 0.3 s, 1.0 s long (minimum jerk)                   choice
@@ -112,6 +114,13 @@ gravity support the stance needs no stiffness above the inverted pendulum's crit
 STANDING_DAMPING = 0.1
 """Joint damping once standing, a multiple of m g h [N m s/rad]: kneelig's choice."""
 
+EXTENSOR_CLAMP = 0.02
+"""The width of the knee's and hip's extensors-only clamp, in strengths [1]: kneelig's choice.
+The clamp itself is structure: in published inverse-dynamics landings the net knee and hip
+moments are extensor and the landing's work is the extensors' eccentric work (Zhang et al.
+2000; DeVita and Skelly 1992), so the muscles brake the squat and do not pull the body into it
+(:mod:`kneelig.forces.joint_muscles`)."""
+
 LANDING_ANKLE = math.radians(5.0)
 """The landing posture's ankle dorsiflexion [rad]: kneelig's choice, so that the crouched
 body's COM stays over the foot."""
@@ -160,7 +169,7 @@ class Calibration:
     which ``tests/test_validation_human.py`` reruns.
     """
 
-    landing_flexion: float = math.radians(65.0)
+    landing_flexion: float = math.radians(80.0)
     landing_time: float = 0.09
     recovery_time: float = 1.0
 
@@ -345,6 +354,7 @@ class HumanParameters:
             recovery_start=RECOVERY_START,
             recovery_time=c.recovery_time,
             gravity_support=body,
+            extensor_clamp=EXTENSOR_CLAMP,
             balance=Balance(
                 body=body,
                 com_stiffness=COM_STIFFNESS * weight,

@@ -32,6 +32,15 @@ saturating smoothly at the joint's strength :math:`T_j` [N m]. The parts:
 - **Stiffness and damping** move from their landing values to their standing values along
   the recovery's path: :math:`k_j(t) = k^L_j + (k^S_j - k^L_j) s((t - t_r)/T_r)`, and the same
   for :math:`c_j`.
+- **Extensors only, at knee and hip, in the landing**: a net flexor drive is taken away
+  smoothly, :math:`u_j \to u_j - (1 - s_r(t))\, s(\theta_j / \theta_e)\, \tfrac12
+  \left(u_j + \sqrt{u_j^2 + \epsilon_j^2}\right)` (a smooth :math:`\min(u_j, 0)` of width
+  :math:`\epsilon_j = w T_j`), faded out along the recovery's path :math:`s_r(t) = s((t -
+  t_r)/T_r)` and released near full extension (below :math:`\theta_e`, where the flexors and
+  the posterior capsule resist hyperextension). In every published inverse-dynamics landing
+  the net knee and hip moments are extensor (the landing's work is the extensors' eccentric
+  work): the muscles brake the squat, they do not pull the body into it.
+  ``extensor_clamp = 0`` turns it off.
 - **Balance** (:class:`Balance`), at the ankle: after the reflex delay :math:`t_d`, blended in
   over :math:`T_b`, a feedback of the whole-body COM's horizontal offset from the middle of the
   foot's support (heel to metatarsal heads) and of its velocity,
@@ -281,6 +290,11 @@ class JointMuscles(ArrayLaw):
         The chain's geometry for :math:`G(q)`, or None for no gravity support.
     balance
         The ankle's :class:`Balance`, or None.
+    extensor_clamp
+        w [1], >= 0: the width of the knee's and hip's extensors-only clamp in strengths
+        (module docstring); 0: no clamp.
+    extensor_release
+        :math:`\theta_e` [rad], > 0: below this flexion the clamp lets go (at 0 fully).
     """
 
     strength: tuple[float, float, float]
@@ -295,6 +309,8 @@ class JointMuscles(ArrayLaw):
     recovery_time: float = 1.0
     gravity_support: BodyGeometry | None = None
     balance: Balance | None = None
+    extensor_clamp: float = 0.0
+    extensor_release: float = math.radians(10.0)
 
     def __post_init__(self) -> None:
         if self.standing_damping is None:
@@ -316,6 +332,8 @@ class JointMuscles(ArrayLaw):
             ("landing_time", _checks.positive),
             ("recovery_start", _checks.non_negative),
             ("recovery_time", _checks.positive),
+            ("extensor_clamp", _checks.non_negative),
+            ("extensor_release", _checks.positive),
         ):
             object.__setattr__(self, name, check(f"joint_muscles.{name}", getattr(self, name)))
         if self.gravity_support is not None and not isinstance(self.gravity_support, BodyGeometry):
@@ -351,6 +369,15 @@ class JointMuscles(ArrayLaw):
         if self.gravity_support is not None:
             drive = drive + gravity_torques(self.gravity_support, q)
         strength = np.array(self.strength)
+        if self.extensor_clamp > 0.0:  # knee and hip: no net flexor drive while landing
+            s_r, _ = minimum_jerk((time - self.recovery_start) / self.recovery_time)
+            width = self.extensor_clamp * strength[1:]
+            u = drive[..., 1:]
+            flexor = 0.5 * (u + np.sqrt(u * u + width * width))
+            held, _ = minimum_jerk(angles[..., 1:] / self.extensor_release)
+            drive = np.concatenate(
+                [drive[..., :1], u - (1.0 - s_r)[..., None] * held * flexor], axis=-1
+            )
         if self.balance is not None:
             b = self.balance
             offset, speed = com_offset(b.body, q, qd)
@@ -422,7 +449,14 @@ class JointMuscles(ArrayLaw):
             weight = balance.support_fraction * balance.body.weight
             low0, high0 = -weight * balance.body.toe[0], -weight * balance.body.heel[0]
 
-        def joint_muscles(t: float, s: Sequence[float]) -> tuple[float, ...]:
+        clamp, release = self.extensor_clamp, self.extensor_release
+        width_k, width_h = clamp * t2, clamp * t3
+        sqrt = math.sqrt
+        memo: list[float] = [math.nan]  # the time of the terms below
+        terms: list[float] = []
+
+        def time_terms(t: float) -> list[float]:
+            """Gains, reference angles and rates, the clamp's and balance's weights at t."""
             s_l, ds_l = _ramp(t / t_l)
             s_r, ds_r = _ramp((t - t_r) / t_rec)
             left = 1.0 - s_r
@@ -431,15 +465,26 @@ class JointMuscles(ArrayLaw):
             la_ = a0 + (a1 - a0) * s_l
             lk_ = k0 + (k1 - k0) * s_l
             lh_ = h0 + (h1 - h0) * s_l
-            u_a = -(la + (sa - la) * s_r) * (s[3] - la_ * left) - (ca + (da - ca) * s_r) * (
-                s[10] - ((a1 - a0) * go - la_ * back)
-            )
-            u_k = -(lk + (sk - lk) * s_r) * (s[5] - lk_ * left) - (ck + (dk - ck) * s_r) * (
-                s[12] - ((k1 - k0) * go - lk_ * back)
-            )
-            u_h = -(lh + (sh - lh) * s_r) * (s[6] - lh_ * left) - (ch + (dh - ch) * s_r) * (
-                s[13] - ((h1 - h0) * go - lh_ * back)
-            )
+            values = [
+                la + (sa - la) * s_r, ca + (da - ca) * s_r, la_ * left, (a1 - a0) * go - la_ * back,
+                lk + (sk - lk) * s_r, ck + (dk - ck) * s_r, lk_ * left, (k1 - k0) * go - lk_ * back,
+                lh + (sh - lh) * s_r, ch + (dh - ch) * s_r, lh_ * left, (h1 - h0) * go - lh_ * back,
+                left,
+            ]  # fmt: skip
+            if balance is not None:
+                values.append(_ramp((t - b_delay) / b_blend)[0])
+                margin = WINDOW_MARGIN * strength_ankle * (1.0 - _ramp((t - w_start) / w_time)[0])
+                values.append(0.5 * (high0 - low0) + margin)
+            return values
+
+        def joint_muscles(t: float, s: Sequence[float]) -> tuple[float, ...]:
+            nonlocal terms
+            if t != memo[0]:  # the integrators evaluate several states at one time
+                terms, memo[0] = time_terms(t), t
+            k_a, c_a, r_a, v_a, k_k, c_k, r_k, v_k, k_h, c_h, r_h, v_h, left = terms[:13]
+            u_a = -k_a * (s[3] - r_a) - c_a * (s[10] - v_a)
+            u_k = -k_k * (s[5] - r_k) - c_k * (s[12] - v_k)
+            u_h = -k_h * (s[6] - r_h) - c_h * (s[13] - v_h)
             if geometry is not None:
                 phi, d = s[2], s[4]
                 th1 = phi + s[3]
@@ -454,7 +499,13 @@ class JointMuscles(ArrayLaw):
                 u_a -= g * (gm_s * g_s * s1 + gm_t * thigh + gm_h * trunk)
                 u_k += g * (gm_t * (thigh - knee) + gm_h * (trunk - knee))
                 u_h -= g * gm_h * (trunk - hip)
+            if clamp > 0.0:
+                held_k = left * _ramp(s[5] / release)[0]
+                held_h = left * _ramp(s[6] / release)[0]
+                u_k -= held_k * 0.5 * (u_k + sqrt(u_k * u_k + width_k * width_k))
+                u_h -= held_h * 0.5 * (u_h + sqrt(u_h * u_h + width_h * width_h))
             if balance is not None:
+                blend, half = terms[13], terms[14]
                 c1, c2, c3, sp, cp = cos(th1), cos(th2), cos(th3), sin(phi), cos(phi)
                 w1 = s[9] + s[10]
                 w2 = s[12] - w1
@@ -470,10 +521,8 @@ class JointMuscles(ArrayLaw):
                 )
                 offset = com / total - (mx * cp + mz * sp)
                 speed = s[7] + rate / total
-                u_a -= _ramp((t - b_delay) / b_blend)[0] * (k_x * offset + d_x * speed)
-                margin = WINDOW_MARGIN * strength_ankle * (1.0 - _ramp((t - w_start) / w_time)[0])
+                u_a -= blend * (k_x * offset + d_x * speed)
                 middle = 0.5 * (high0 + low0)
-                half = 0.5 * (high0 - low0) + margin
                 u_a = middle + half * tanh((u_a - middle) / half)
             ankle = t1 * tanh(u_a / t1)
             knee_torque = t2 * tanh(u_k / t2)

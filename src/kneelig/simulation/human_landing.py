@@ -10,13 +10,18 @@ kinematics where a source was found (``kneelig.data``, ``drop_landing_reference.
 ==================  ========  ==========================================================
 angle               default   source
 ==================  ========  ==========================================================
-knee flexion        13.9°     Torry et al. 2011, 0.40 m drop landings (mean; 4.7-23.1°)
+knee flexion        23.1°     Torry et al. 2011, 0.40 m drop landings (13.9 ± 9.2°): the
+                              mean + 1 SD, kneelig's choice within their range
 hip flexion         41.3°     Cortes et al. 2007, 0.30 m, self-preferred (28.4-54.1°)
 ankle               35° plantarflexion: kneelig's choice (no verified source found)
 shank (θ1)          0° (vertical): kneelig's choice; so the foot pitch is 35° toes down
 ==================  ========  ==========================================================
 
-The trunk's forward lean follows, θ3 = hip - knee + θ1 = 27.4°.
+The trunk's forward lean follows, θ3 = hip - knee + θ1 = 18.15°. Why not Torry's mean: with the
+joint muscles' extensors-only landing (:mod:`kneelig.forces.joint_muscles`) a knee flexed
+13.9° at touchdown has the COM nearly above it, so the ground hardly flexes it, the leg lands
+almost straight and the heel strikes at 12-14 BW; at 23.1° the hip is further behind the
+knee, the ground flexes it and the extensors brake it.
 """
 
 from __future__ import annotations
@@ -34,8 +39,9 @@ from ..forces.joint_muscles import JointMuscles
 
 Array = NDArray[np.float64]
 
-TOUCHDOWN_KNEE = math.radians(13.9)
-"""Knee flexion at initial contact [rad] (Torry et al. 2011)."""
+TOUCHDOWN_KNEE = math.radians(23.1)
+"""Knee flexion at initial contact [rad]: Torry et al. 2011's mean + 1 SD (kneelig's choice
+within their range; the module docstring says why)."""
 
 TOUCHDOWN_HIP = math.radians(41.25)
 """Hip flexion at initial contact [rad] (Cortes et al. 2007)."""
@@ -44,12 +50,12 @@ TOUCHDOWN_FOOT = math.radians(35.0)
 """Foot pitch at initial contact [rad], toes down (kneelig's choice: no verified source)."""
 
 TOUCHDOWN = (0.0, TOUCHDOWN_KNEE, TOUCHDOWN_HIP - TOUCHDOWN_KNEE)
-"""The default touchdown segment angles (θ1, θ2, θ3) [rad]: shank vertical, knee 13.9°, hip
+"""The default touchdown segment angles (θ1, θ2, θ3) [rad]: shank vertical, knee 23.1°, hip
 41.25°."""
 
 HUMAN_LANDING_DURATION = 2.0
 """The human model's default landing duration [s]: its joint muscles stand it up again about
-1.1-1.5 s after touchdown (:mod:`kneelig.forces.joint_muscles`)."""
+1.1-1.6 s after touchdown (:mod:`kneelig.forces.joint_muscles`)."""
 
 CLEARANCE = 1.0e-3
 """Height [m] of the lowest contact point above the floor at t = 0."""

@@ -142,7 +142,7 @@ def simulate_landing(
         Knee distraction x at the impact [m] (default 0: the ligament at its rest length).
     t_end
         Duration [s]; default :func:`landing_duration` (1 s for the paper's model, 2 s for
-        the human model, which stands up again about 1.1-1.5 s after touchdown).
+        the human model, which stands up again about 1.1-1.6 s after touchdown).
     **simulate_options
         Passed to :func:`kneelig.simulate` (``method``, ``rtol``, ``atol``, ``t_eval``, ...).
 

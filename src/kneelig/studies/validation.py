@@ -173,8 +173,8 @@ def landing_outcome(
 
 
 CALIBRATION_GRID = (
-    tuple(math.radians(a) for a in (55.0, 57.5, 60.0, 62.5, 65.0, 67.5, 70.0)),
-    (0.07, 0.08, 0.09, 0.10, 0.11, 0.12),
+    tuple(math.radians(a) for a in (60.0, 65.0, 70.0, 75.0, 80.0, 85.0, 90.0)),
+    (0.06, 0.07, 0.08, 0.09, 0.10, 0.11),
 )
 """The grid :func:`calibrate` searches: landing flexion [rad] × landing time [s]."""
 

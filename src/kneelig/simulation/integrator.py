@@ -20,6 +20,11 @@ through :func:`scipy.integrate.odeint`, whose stepping loop is compiled: about a
 evaluations and the same accuracy, in less time. It is an option, not the default, because
 kneelig's design integrates with ``solve_ivp``. ``kneelig bench`` measures all of them (the
 README's Benchmark section holds a run).
+
+A model that has a Jacobian (:meth:`~kneelig.dynamics.chain.ChainModel.jacobian_function`: the
+human model's) hands it to the implicit methods (:data:`IMPLICIT_METHODS`); the others, and the
+paper's model, let the solver difference the right-hand side (its Jacobians then count among
+the evaluations).
 """
 
 from __future__ import annotations

@@ -62,7 +62,7 @@ def main() -> None:
         )
         model = "human model" if human else "paper's model"
         title = f"Peak {what} strain [%], {model}, drop height {height:g} m"
-        fig = plot.risk_map(rows, value=value, title=title)
+        fig = plot.risk_map(rows, value=value, title=title, mark_implausible=human)
         name = f"{'human_' if human else ''}injury_map_h{round(100 * height):03d}.png"
         print("wrote", plot.save(fig, args.output / name))
 

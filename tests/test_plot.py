@@ -48,3 +48,27 @@ def test_stick_figures_rejects_times_outside_the_result(paper_landing, times) ->
 def test_ground_reaction_rejects_bad_zoom(paper_landing) -> None:
     with pytest.raises(kneelig.ParameterError, match="zoom"):
         plot.ground_reaction(paper_landing, zoom=0.0)
+
+
+def test_risk_map_hatches_the_landings_that_leave_the_bounds() -> None:
+    import pandas as pd
+    from matplotlib.patches import Rectangle
+
+    knee, trunk = np.deg2rad([10.0, 20.0]), np.deg2rad([0.0, 30.0])
+    frame = pd.DataFrame(
+        {
+            "knee_flexion": np.repeat(knee, 2),
+            "trunk_angle": np.tile(trunk, 2),
+            "peak_acl_strain": [0.10, 0.12, 0.60, 0.11],
+            "implausible": ["", "", "knee flexion", ""],
+        }
+    )
+    fig = plot.risk_map(frame, value="peak_acl_strain", mark_implausible=True)
+    ax = fig.axes[0]
+    hatched = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_hatch()]
+    assert len(hatched) == 1  # the fall alone
+    assert hatched[0].get_xy() == pytest.approx((20.0 - 5.0, -15.0))  # knee 20°, trunk 0°
+    assert ax.collections[0].get_clim() == pytest.approx((10.0, 12.0))  # the others' span
+    assert "(60.0)" in [t.get_text() for t in ax.texts]
+    unmarked = plot.risk_map(frame, value="peak_acl_strain").axes[0]
+    assert not unmarked.patches and unmarked.collections[0].get_clim() == pytest.approx((10, 60))

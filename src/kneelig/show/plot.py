@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch, Rectangle
 
 from ..dynamics.urdf import COLOURS
 from ..errors import ParameterError
@@ -220,31 +221,63 @@ def risk_map(
     x: str = "knee_flexion",
     y: str = "trunk_angle",
     title: str | None = None,
+    mark_implausible: bool = False,
 ) -> Figure:
     """Heat map of a sweep's outcome ``value`` over two grid keys (angles shown in degrees).
 
     ``frame`` is a :func:`kneelig.sweep` result with one row per (x, y) pair; failed landings
-    (NaN) are left blank. Strains are shown in percent.
+    (NaN) are left blank. Strains are shown in percent. With ``mark_implausible``, the landings
+    that leave the physiological bounds (a non-empty ``implausible`` column: the human model's
+    falls) are hatched, their numbers put in parentheses, and the colour scale spans the
+    others, so that a fall's strain does not wash out the map.
     """
     table = frame.pivot_table(index=y, columns=x, values=value, aggfunc="mean")
     scale = 100.0 if "strain" in value else 1.0
     angles = {"knee_flexion", "trunk_angle", "shank_angle"}
     xs = np.rad2deg(table.columns.to_numpy()) if x in angles else table.columns.to_numpy()
     ys = np.rad2deg(table.index.to_numpy()) if y in angles else table.index.to_numpy()
+    values = scale * table.to_numpy()
+    flagged = np.zeros(values.shape, dtype=bool)
+    if mark_implausible:
+        left = frame.assign(_left=frame["implausible"] != "")
+        flagged = left.pivot_table(index=y, columns=x, values="_left", aggfunc="any")
+        flagged = flagged.reindex(index=table.index, columns=table.columns).fillna(False)
+        flagged = flagged.to_numpy(dtype=bool)
+    kept = values[~flagged & np.isfinite(values)]
+    low, high = (kept.min(), kept.max()) if kept.size else (None, None)
     fig = Figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
-    mesh = ax.pcolormesh(xs, ys, scale * table.to_numpy(), shading="nearest", cmap="inferno")
+    mesh = ax.pcolormesh(
+        xs, ys, values, shading="nearest", cmap="inferno", vmin=low, vmax=high
+    )  # fmt: skip
     words = [w.upper() if w in ("acl", "pcl", "mcl", "lcl") else w for w in value.split("_")]
     label = " ".join(words) + (" [%]" if scale == 100.0 else "")
-    fig.colorbar(mesh, ax=ax, label=label)
-    values = scale * table.to_numpy()
-    middle = np.nanmean([np.nanmin(values), np.nanmax(values)])
+    fig.colorbar(mesh, ax=ax, label=label, extend="max" if flagged.any() else "neither")
+    middle = np.nanmean([np.nanmin(values), np.nanmax(values)]) if low is None else (low + high) / 2
+    width = np.min(np.diff(xs)) if xs.size > 1 else 1.0
+    height = np.min(np.diff(ys)) if ys.size > 1 else 1.0
     for i, yy in enumerate(ys):
         for j, xx in enumerate(xs):
             number = values[i, j]
-            if np.isfinite(number):
-                colour = "black" if number > middle else "white"
-                ax.text(xx, yy, f"{number:.1f}", ha="center", va="center", fontsize=8, color=colour)
+            if not np.isfinite(number):
+                continue
+            colour = "black" if number > middle else "white"
+            text = f"({number:.1f})" if flagged[i, j] else f"{number:.1f}"
+            ax.text(xx, yy, text, ha="center", va="center", fontsize=8, color=colour)
+            if flagged[i, j]:
+                corner = (xx - width / 2, yy - height / 2)
+                ax.add_patch(
+                    Rectangle(corner, width, height, fill=False, hatch="///", ec="0.6", lw=0.0)
+                )
+    if flagged.any():
+        ax.legend(
+            handles=[Patch(facecolor="none", edgecolor="0.6", hatch="///")],
+            labels=["left the physiological bounds (falls)"],
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.12),
+            frameon=False,
+            fontsize=8,
+        )
     ax.set_xticks(xs)
     ax.set_yticks(ys)
     ax.set_xlabel(x.replace("_", " ") + (" at landing [deg]" if x in angles else ""))

@@ -126,6 +126,38 @@ def test_stiff_problem_switches_to_bdf_and_matches() -> None:
     assert nfev < 3000  # a non-stiff method would need ~1e6 evaluations
 
 
+def test_a_jacobian_is_handed_to_lsoda_and_matches_plain_solve_ivp() -> None:
+    # the same stiff system with its Jacobian: the same steps as solve_ivp's own LSODA given it,
+    # and no evaluations spent on differencing (J[i, j] = ∂f_i/∂y_j, not its transpose)
+    a = np.array([[-1.0, 0.0], [1e5 - 1.0, -1e5]])
+    y0 = np.array([1.0, 2.0])
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        return a @ y
+
+    def jacobian(t: float, y: np.ndarray) -> np.ndarray:
+        return a.copy()
+
+    times = np.linspace(0.0, 10.0, 101)
+    expected = solve_ivp(
+        rhs, (0.0, 10.0), y0, method="LSODA", t_eval=times, rtol=1e-8, atol=1e-10, jac=jacobian
+    )
+    ys, nfev, status, _ = lsoda_stepping.integrate(
+        rhs, y0, 10.0, times, rtol=1e-8, atol=1e-10, max_evaluations=None, jacobian=jacobian
+    )
+    assert status == 0 and nfev == expected.nfev
+    assert relative_difference(ys[1:], expected.y.T[1:]) < 1e-12
+    differenced = lsoda_stepping.integrate(
+        rhs, y0, 10.0, times, rtol=1e-8, atol=1e-10, max_evaluations=None
+    )
+    assert nfev < differenced[1]  # its Jacobians cost it no evaluations
+    with pytest.raises(kneelig.IntegrationError, match="evaluations"):  # Newton cannot converge
+        lsoda_stepping.integrate(
+            rhs, y0, 10.0, times, rtol=1e-8, atol=1e-10, max_evaluations=20 * nfev,
+            jacobian=lambda t, y: a.T.copy(),  # the transpose: the wrong Jacobian
+        )  # fmt: skip
+
+
 def test_the_callers_initial_state_is_not_changed(landing_rhs) -> None:
     rhs, y0 = landing_rhs
     kept = y0.copy()

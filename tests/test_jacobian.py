@@ -113,3 +113,40 @@ def test_other_implicit_methods_take_it(landing, method):
 
 def test_paper_model_has_none():
     assert kneelig.LandingModel(kneelig.Parameters.paper()).jacobian_function() is None
+
+
+def test_an_element_that_reads_more_than_it_declares_is_refused() -> None:
+    class KneeFriction(kneelig.forces.BoneContact):  # reads the knee's rate, says it does not
+        def generalized_force(self, t, q, qd):
+            force = super().generalized_force(t, q, qd)
+            force[..., 5] -= 3.0 * np.asarray(qd)[..., 5]
+            return force
+
+        def dissipated_power(self, q, qd):
+            return super().dissipated_power(q, qd) + 3.0 * np.asarray(qd)[..., 5] ** 2
+
+        def kernel(self, size):
+            inner = super().kernel(size)
+
+            def kernel(t, s):
+                out = list(inner(t, s))
+                out[5] -= 3.0 * s[12]
+                out[8] += 3.0 * s[12] ** 2
+                return tuple(out)
+
+            return kernel
+
+    parameters = kneelig.HumanParameters.physiological()
+    elements = (*parameters.force_elements(), KneeFriction(coordinate=4))
+    with pytest.raises(kneelig.ParameterError, match="coordinates_read"):
+        HumanLandingModel(parameters, elements)
+
+    class Declared(KneeFriction):
+        def coordinates_read(self, size):
+            return (4, 5)
+
+    model = HumanLandingModel(parameters, (*parameters.force_elements(), Declared(coordinate=4)))
+    y = states(model, *touchdown_state(model, 0.45))[3]
+    assert_columns_close(
+        model.jacobian_function()(0.0, y), central_differences(model, 0.0, y), 5e-5
+    )

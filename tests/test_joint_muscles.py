@@ -107,7 +107,7 @@ def test_the_body_lands_and_stands_up_again(subject, height) -> None:
     landing = kneelig.simulate_landing(subject, height, t_end=2.0)
     outcome = landing.outcome()
     assert landing.plausibility() == ()  # no hyperextension, no pulling ground
-    assert outcome.recovered and 1.05 <= outcome.recovery_time <= 1.65  # as the README says
+    assert outcome.recovered and 1.065 <= outcome.recovery_time <= 1.605  # README: 1.07-1.60 s
     final = np.rad2deg(landing.model.segment_angles(landing.q[-1]))
     assert np.all(np.abs(final) < 5.0)
     assert np.all(np.abs(landing.qd[-1]) < 0.1)  # settling: below 0.1 rad/s and 0.1 m/s

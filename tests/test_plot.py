@@ -72,3 +72,22 @@ def test_risk_map_hatches_the_landings_that_leave_the_bounds() -> None:
     assert "(60.0)" in [t.get_text() for t in ax.texts]
     unmarked = plot.risk_map(frame, value="peak_acl_strain").axes[0]
     assert not unmarked.patches and unmarked.collections[0].get_clim() == pytest.approx((10, 60))
+
+
+def test_risk_map_reads_a_sweep_back_from_csv(tmp_path) -> None:
+    import pandas as pd
+
+    frame = pd.DataFrame(
+        {
+            "knee_flexion": [0.1, 0.1, 0.2, 0.2],
+            "trunk_angle": [0.0, 0.3, 0.0, 0.3],
+            "peak_acl_strain": [0.10, 0.12, 0.60, 0.11],
+            "implausible": ["", "", "knee flexion", ""],
+        }
+    )
+    frame.to_csv(tmp_path / "sweep.csv", index=False)
+    back = pd.read_csv(tmp_path / "sweep.csv")  # the empty names come back as NaN
+    ax = plot.risk_map(back, value="peak_acl_strain", mark_implausible=True).axes[0]
+    assert len([p for p in ax.patches if p.get_hatch()]) == 1
+    with pytest.raises(kneelig.ParameterError, match="implausible"):
+        plot.risk_map(back.drop(columns="implausible"), "peak_acl_strain", mark_implausible=True)

@@ -303,6 +303,36 @@ def check_kernel(name: str, element: ForceElement, kernel: Kernel, size: int) ->
             )
         assert force is not None  # checked with the kernel's values above
         _check_trajectory(name, element, states, force)
+        _check_coordinates_read(name, element, kernel, states, size)
+
+
+def _check_coordinates_read(
+    name: str, element: ForceElement, kernel: Kernel, states: list[State], size: int
+) -> None:
+    """The kernel's output must not move with the coordinates the element says it ignores."""
+    reads = element.coordinates_read(size)
+    if reads is None:
+        return
+    kind = type(element).__name__
+    if not all(isinstance(i, int | np.integer) and 0 <= i < size for i in reads):
+        raise ParameterError(
+            name, f"{kind}.coordinates_read({size}) = {reads!r} names no coordinate of this model"
+        )
+    ignored = [i for i in range(size) if i not in reads]
+    for index, (t_i, q_i, qd_i) in enumerate(states):
+        q_moved, qd_moved = q_i.copy(), qd_i.copy()
+        q_moved[ignored] += 0.3
+        qd_moved[ignored] -= 1.7
+        state = [*q_i.tolist(), *qd_i.tolist(), 0.0, 0.0]
+        moved = [*q_moved.tolist(), *qd_moved.tolist(), 0.0, 0.0]
+        with np.errstate(all="ignore"):
+            same = np.array_equal(kernel(t_i, moved), kernel(t_i, state), equal_nan=True)
+        if not same:
+            raise ParameterError(
+                name,
+                f"{kind} reads coordinates beyond its coordinates_read({size}) = {tuple(reads)} "
+                f"{_at(states, index)}; a subclass whose law reads more must say so",
+            )
 
 
 def _rows(values: list[Any], width: int) -> NDArray[np.float64] | None:

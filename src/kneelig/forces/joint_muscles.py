@@ -416,7 +416,9 @@ class JointMuscles(ArrayLaw):
         """The law above on plain floats (see :mod:`kneelig.forces.base`).
 
         None (the readable law, wrapped) when the gravity support and the balance hold
-        different geometries.
+        different geometries. The kernel keeps the terms that depend on time alone for the
+        last time it saw (the integrators evaluate several states at one time), so one kernel
+        serves one thread at a time, as a model's Pinocchio data do.
         """
         require_size(self, size, 7, "human model")
         (t1, t2, t3), strength_ankle = self.strength, self.strength[0]

@@ -239,7 +239,12 @@ def risk_map(
     values = scale * table.to_numpy()
     flagged = np.zeros(values.shape, dtype=bool)
     if mark_implausible:
-        left = frame.assign(_left=frame["implausible"] != "")
+        if "implausible" not in frame:
+            raise ParameterError(
+                "frame", "has no 'implausible' column, which mark_implausible reads (a sweep's has)"
+            )
+        names = frame["implausible"].fillna("").astype(str)  # a CSV round trip reads "" as NaN
+        left = frame.assign(_left=names != "")
         flagged = left.pivot_table(index=y, columns=x, values="_left", aggfunc="any")
         flagged = flagged.reindex(index=table.index, columns=table.columns).fillna(False)
         flagged = flagged.to_numpy(dtype=bool)

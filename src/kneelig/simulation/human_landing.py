@@ -19,9 +19,9 @@ shank (θ1)          0° (vertical): kneelig's choice; so the foot pitch is 35°
 
 The trunk's forward lean follows, θ3 = hip - knee + θ1 = 18.15°. Why not Torry's mean: with the
 joint muscles' extensors-only landing (:mod:`kneelig.forces.joint_muscles`) a knee flexed
-13.9° at touchdown has the COM nearly above it, so the ground hardly flexes it, the leg lands
-almost straight and the heel strikes at 12-14 BW; at 23.1° the hip is further behind the
-knee, the ground flexes it and the extensors brake it.
+13.9° at touchdown lands (7.3 BW at 0.45 m, the knee flexing to 56°) but does not stand up
+again: the recovery drives the knee into hyperextension (beyond -10° from about 0.7 s) and the
+body falls. At 23.1° it lands deeper and stands up at every drop height of the validation.
 """
 
 from __future__ import annotations

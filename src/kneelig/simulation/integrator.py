@@ -50,11 +50,12 @@ SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 """``solve_ivp`` methods kneelig accepts."""
 
 METHODS = (*SOLVE_IVP_METHODS, "odeint", "RK4")
+"""All methods: the solve_ivp ones, ODEPACK's LSODA through ``odeint``, and the paper's
+fixed-step classic Runge-Kutta."""
+
 IMPLICIT_METHODS = ("Radau", "BDF", "LSODA", "odeint")
 """The methods that take the model's Jacobian (:meth:`ChainModel.jacobian_function`), where it
 has one (the human model); otherwise they difference the right-hand side themselves."""
-"""All methods: the solve_ivp ones, ODEPACK's LSODA through ``odeint``, and the paper's
-fixed-step classic Runge-Kutta."""
 
 DEFAULT_METHOD = "LSODA"
 DEFAULT_RTOL = 1e-8
@@ -364,9 +365,19 @@ def simulate(
         ys, evaluations, message = _odeint(rhs, y0, times, rtol, atol, jacobian)
     else:
         options = {} if jacobian is None else {"jac": jacobian}
-        solution = solve_ivp(
-            rhs, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol, **options
-        )
+        reached = [0.0]  # the last time evaluated [s], for a failure's message
+
+        def tracked(t: float, y: Array) -> Array:
+            reached[0] = t
+            return rhs(t, y)
+
+        try:
+            solution = solve_ivp(
+                tracked, (0.0, t_end), y0, method=method, t_eval=times, rtol=rtol, atol=atol,
+                **options,
+            )  # fmt: skip
+        except ValueError as error:  # SciPy's own checks, e.g. "array must not contain infs"
+            raise IntegrationError(f"{method}: {error}", reached[0]) from None
         if solution.status < 0:
             t_failed = float(np.asarray(solution.t)[-1]) if len(solution.t) else 0.0
             raise IntegrationError(f"{method}: {solution.message}", t_failed)

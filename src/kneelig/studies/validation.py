@@ -205,7 +205,7 @@ def calibrate(
     A grid search (the landings' work is not smooth in these two: a small change can move a
     re-contact of the heel), least squares on the relative residuals, among the candidates
     whose landings at :data:`HEIGHTS` stay within the physiological bounds and stand up again
-    (:func:`stands_up`; most of the grid does not).
+    (:func:`stands_up`; 34 of the default grid's 42 do).
 
     Returns
     -------

@@ -52,6 +52,7 @@ HUMAN_COORDINATES = [
     "foot_angle_rad",
     "ankle_rad",
     "distraction_m",
+    "anterior_m",
     "knee_rad",
     "hip_rad",
 ]
@@ -258,13 +259,14 @@ def test_the_folder_reads_without_kneelig(human_result, tmp_path: Path) -> None:
         "foot_angle",
         "ankle",
         "distraction",
+        "anterior",
         "knee",
         "hip",
     ]
     assert meta["integrator"]["method"] == "LSODA"
     q = np.load(folder / meta["arrays"]["q"]["file"], allow_pickle=False)
     assert np.array_equal(q, human_result.q)
-    assert meta["arrays"]["q"]["unit"] == ["m", "m", "rad", "rad", "m", "rad", "rad"]
+    assert meta["arrays"]["q"]["unit"] == ["m", "m", "rad", "rad", "m", "m", "rad", "rad"]
     fields = meta["parameters"]["fields"]
     assert fields["mass"] == human_result.model.parameters.mass
     assert [e["class"].rsplit(".", 1)[1] for e in meta["elements"]] == [

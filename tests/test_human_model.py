@@ -40,9 +40,9 @@ def states(count: int, seed: int) -> list[tuple[float, np.ndarray, np.ndarray]]:
     out = []
     for _ in range(count):
         q = np.concatenate([rng.uniform(-0.2, 0.2, 1), rng.uniform(0.0, 0.1, 1)])
-        q = np.concatenate([q, rng.uniform(-1.0, 1.0, 2), rng.uniform(-0.02, 0.02, 1)])
-        q = np.concatenate([q, rng.uniform(-0.5, 2.0, 2)])
-        qd = rng.uniform(-3.0, 3.0, 7)
+        q = np.concatenate([q, rng.uniform(-1.0, 1.0, 2), rng.uniform(-0.02, 0.02, 2)])
+        q = np.concatenate([q, rng.uniform(-0.5, 2.0, 2)])  # ... d, a, knee, hip
+        qd = rng.uniform(-3.0, 3.0, 8)
         out.append((float(rng.uniform(0.0, 0.8)), q, qd))
     return out
 
@@ -65,7 +65,7 @@ def test_mass_matrix_and_bias_match_mujoco(model, t, q, qd) -> None:
     data = mujoco.MjData(mj)
     data.qpos[:], data.qvel[:] = q, qd
     mujoco.mj_forward(mj, data)
-    full = np.zeros((7, 7))
+    full = np.zeros((8, 8))
     mujoco.mj_fullM(mj, data, full)
     np.testing.assert_allclose(full, model.mass_matrix(q), rtol=1e-9, atol=1e-12)
     expected = model.nonlinear_effects(q, qd)
@@ -96,7 +96,7 @@ def test_human_kernels_equal_their_laws(parameters, name, t, q, qd) -> None:
         element = replace(element, touchdown=(-0.5, 0.3, 0.7))
     q = q.copy()
     q[1] = -0.01  # both contact points in the floor for some angles
-    fast = np.array(kernel_of(element, 7)(t, [*q.tolist(), *qd.tolist()]))
+    fast = np.array(kernel_of(element, 8)(t, [*q.tolist(), *qd.tolist()]))
     force = element.generalized_force(t, q, qd)
     powers = [float(element.input_power(t, q, qd)), float(element.dissipated_power(q, qd))]
     expected = np.concatenate([force, powers])
@@ -105,10 +105,10 @@ def test_human_kernels_equal_their_laws(parameters, name, t, q, qd) -> None:
 
 def test_the_ground_never_pulls_and_its_dissipation_is_not_negative(parameters) -> None:
     rng = np.random.default_rng(8)
-    q = np.zeros((500, 7))
+    q = np.zeros((500, 8))
     q[:, 1] = rng.uniform(0.03, 0.1, 500)
     q[:, 2] = rng.uniform(-0.6, 0.6, 500)
-    qd = rng.uniform(-5.0, 5.0, (500, 7))
+    qd = rng.uniform(-5.0, 5.0, (500, 8))
     points = parameters.ground.point_forces(q, qd)
     assert np.all(points["force"][..., 1] >= 0.0)
     assert np.all(parameters.ground.dissipated_power(q, qd) >= -1e-9)

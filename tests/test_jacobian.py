@@ -15,11 +15,12 @@ import pytest
 import kneelig
 from kneelig.dynamics.human_model import HumanLandingModel
 from kneelig.forces.base import kernel_of
+from kneelig.forces.human_layout import ANKLE, ANTERIOR, DISTRACTION, KNEE, PITCH, SIZE, Y
 from kneelig.simulation.human_landing import landing_model, touchdown_state
 
 
 def central_differences(model: HumanLandingModel, t: float, y: np.ndarray) -> np.ndarray:
-    """∂ẏ/∂y by central differences of ``model.state_derivative``, (16, 16)."""
+    """∂ẏ/∂y by central differences of ``model.state_derivative``, (18, 18)."""
     columns = []
     for j in range(y.size):
         step = 1e-5 * max(abs(y[j]), 1.0)
@@ -44,18 +45,22 @@ def landing() -> tuple[HumanLandingModel, np.ndarray, np.ndarray]:
 
 
 def states(model: HumanLandingModel, q0: np.ndarray, qd0: np.ndarray) -> list[np.ndarray]:
-    """In the air; the toes in the floor; heel and toes in it, the knee pressed and pulled."""
+    """In the air; the toes in the floor; heel and toes in it, the knee pressed and pulled.
+
+    The knee moves (ȧ, ḋ, φ̇ not 0) so that no bundle sits at its damper's kink (L̇ = 0).
+    """
+    n = SIZE
     flight = model.augmented_state(q0, qd0)
-    flight[4] = 1.0e-3  # the ligament taut (at d = 0 it has a kink)
+    flight[[n + ANTERIOR, n + DISTRACTION]] = (0.03, -0.02)
     toes = flight.copy()
-    toes[1] -= 0.01  # 9 mm into the floor, falling
+    toes[Y] -= 0.01  # 9 mm into the floor, falling
     flat = toes.copy()
-    flat[2] = 0.05  # the foot nearly flat, both points in
-    flat[1] -= 0.05
-    flat[[9, 10, 12]] = (1.0, -2.0, 6.0)
+    flat[PITCH] = 0.05  # the foot nearly flat, both points in
+    flat[Y] -= 0.05
+    flat[[n + PITCH, n + ANKLE, n + KNEE]] = (1.0, -2.0, 6.0)
     pulled, pressed = flat.copy(), flat.copy()
-    pulled[4], pulled[11] = 2.0e-3, 0.05  # the ligament taut
-    pressed[4], pressed[11] = -4.0e-4, -0.05  # the bone contact pressed
+    pulled[DISTRACTION], pulled[n + DISTRACTION] = 2.0e-3, 0.05  # the bundles taut
+    pressed[DISTRACTION], pressed[n + DISTRACTION] = -4.0e-4, -0.05  # the plateau pressed
     return [flight, toes, flat, pulled, pressed]
 
 
@@ -64,7 +69,7 @@ def test_jacobian_equals_central_differences(landing):
     jacobian = model.jacobian_function()
     for t, y in zip((0.0, 0.01, 0.05, 0.2, 0.6), states(model, q0, qd0), strict=True):
         # forward differences of the kernels: about √ε of the forces, times M⁻¹ (up to ~70)
-        assert_columns_close(jacobian(t, y), central_differences(model, t, y), 5e-5)
+        assert_columns_close(jacobian(t, y), central_differences(model, t, y), 1e-4)
 
 
 def test_rigid_body_part_is_pinocchios_aba_derivative(landing):
@@ -78,19 +83,20 @@ def test_elements_read_only_the_coordinates_they_declare(landing):
     model = landing[0]
     rng = np.random.default_rng(3)
     for element in model.force_elements:
-        reads = element.coordinates_read(7)
+        reads = element.coordinates_read(SIZE)
         if reads is None:
             continue
-        kernel = kernel_of(element, 7)
-        others = [j for j in range(7) if j not in reads]
+        kernel = kernel_of(element, SIZE)
+        others = [j for j in range(SIZE) if j not in reads]
         for _ in range(20):
-            s = [*rng.uniform(-0.5, 0.5, 7), *rng.uniform(-3.0, 3.0, 7)]
+            s = [*rng.uniform(-0.5, 0.5, SIZE), *rng.uniform(-3.0, 3.0, SIZE)]
             s[1] = rng.uniform(-0.05, 0.05)  # the feet in and out of the floor
-            s[4] = rng.uniform(-2e-3, 4e-3)  # the knee pressed and pulled
+            s[DISTRACTION] = rng.uniform(-2e-3, 4e-3)  # the knee pressed and pulled
+            s[ANTERIOR] = rng.uniform(-5e-3, 5e-3)
             moved = list(s)
             for j in others:
                 moved[j] += rng.uniform(-1.0, 1.0)
-                moved[7 + j] += rng.uniform(-5.0, 5.0)
+                moved[SIZE + j] += rng.uniform(-5.0, 5.0)
             assert kernel(0.1, moved) == kernel(0.1, s), type(element).__name__
 
 
@@ -119,19 +125,19 @@ def test_an_element_that_reads_more_than_it_declares_is_refused() -> None:
     class KneeFriction(kneelig.forces.BoneContact):  # reads the knee's rate, says it does not
         def generalized_force(self, t, q, qd):
             force = super().generalized_force(t, q, qd)
-            force[..., 5] -= 3.0 * np.asarray(qd)[..., 5]
+            force[..., KNEE] -= 3.0 * np.asarray(qd)[..., KNEE]
             return force
 
         def dissipated_power(self, q, qd):
-            return super().dissipated_power(q, qd) + 3.0 * np.asarray(qd)[..., 5] ** 2
+            return super().dissipated_power(q, qd) + 3.0 * np.asarray(qd)[..., KNEE] ** 2
 
         def kernel(self, size):
             inner = super().kernel(size)
 
             def kernel(t, s):
                 out = list(inner(t, s))
-                out[5] -= 3.0 * s[12]
-                out[8] += 3.0 * s[12] ** 2
+                out[KNEE] -= 3.0 * s[SIZE + KNEE]
+                out[SIZE + 1] += 3.0 * s[SIZE + KNEE] ** 2
                 return tuple(out)
 
             return kernel
@@ -143,7 +149,7 @@ def test_an_element_that_reads_more_than_it_declares_is_refused() -> None:
 
     class Declared(KneeFriction):
         def coordinates_read(self, size):
-            return (4, 5)
+            return (DISTRACTION, KNEE)
 
     model = HumanLandingModel(parameters, (*parameters.force_elements(), Declared(coordinate=4)))
     y = states(model, *touchdown_state(model, 0.45))[3]

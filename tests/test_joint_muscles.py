@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 import kneelig
+from kneelig.forces.human_layout import ANTERIOR, DISTRACTION, HIP, SIZE
 from kneelig.forces.joint_muscles import (
     JOINT_INDICES,
     Balance,
@@ -31,8 +32,9 @@ def model(subject) -> kneelig.HumanLandingModel:
 
 def _states(n: int = 12) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(11)
-    q, qd = rng.uniform(-1.0, 1.0, (n, 7)), rng.uniform(-4.0, 4.0, (n, 7))
-    q[:, 4] *= 0.02  # the distraction [m]
+    q, qd = rng.uniform(-1.0, 1.0, (n, SIZE)), rng.uniform(-4.0, 4.0, (n, SIZE))
+    q[:, DISTRACTION] *= 0.02  # the distraction [m]
+    q[:, ANTERIOR] *= 0.02  # the anterior translation [m]
     return q, qd
 
 
@@ -45,7 +47,8 @@ def test_gravity_support_is_pinocchios_generalized_gravity(subject, model) -> No
     )[:, JOINT_INDICES]
     scale = np.max(np.abs(theirs))
     assert scale > 100.0  # N m: the trunk's weight about the hip and below
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12 * scale)
+    # Pinocchio's counts the 1e-9 kg ligament link between the knee's slides too
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-10 * scale)
 
 
 def test_the_balance_reads_pinocchios_com_and_the_middle_of_the_foot(subject, model) -> None:
@@ -55,7 +58,7 @@ def test_the_balance_reads_pinocchios_com_and_the_middle_of_the_foot(subject, mo
     com, rate = model.com_positions(q)[:, 0], model.com_velocities(q, qd)[:, 0]
     points = model.points(q)
     middle = 0.5 * (points["heel"][:, 0] + points["toe"][:, 0])
-    # Pinocchio's COM counts the two 1e-9 kg base links too: 3e-11 of the mass
+    # Pinocchio's COM counts the three 1e-9 kg links too: 4e-11 of the mass
     np.testing.assert_allclose(offset, com - middle, rtol=0, atol=1e-10)
     np.testing.assert_allclose(speed, rate, rtol=0, atol=1e-9 * np.max(np.abs(rate)))
 
@@ -90,8 +93,8 @@ def test_the_ankles_window_keeps_its_drive_within_the_feet(subject) -> None:
     early_low, early_high = balance.window(0.0, muscles.strength[0])
     assert early_low < low - 2.9 * muscles.strength[0] and early_high > high
     # a drive far beyond the toes' lever is held at the window
-    q, qd = np.zeros(7), np.zeros(7)
-    q[6] = 1.4  # the trunk far forward: a large plantarflexor drive
+    q, qd = np.zeros(SIZE), np.zeros(SIZE)
+    q[HIP] = 1.4  # the trunk far forward: a large plantarflexor drive
     torque = muscles.torques(10.0, q, qd)[0]
     assert low <= torque < 0.0 and torque == pytest.approx(low, rel=0.05)
 
@@ -111,7 +114,7 @@ def test_the_body_lands_and_stands_up_again(subject, height) -> None:
     final = np.rad2deg(landing.model.segment_angles(landing.q[-1]))
     assert np.all(np.abs(final) < 5.0)
     assert np.all(np.abs(landing.qd[-1]) < 0.1)  # settling: below 0.1 rad/s and 0.1 m/s
-    upright = np.zeros(7)
+    upright = np.zeros(SIZE)
     upright[1] = -subject.foot.heel[1]  # the sole on the floor
     standing = landing.model.com_positions(upright[None])[0, 1]
     final = landing.model.com_positions(landing.q[-1:])[0, 1]

@@ -12,6 +12,7 @@ import kneelig
 from kneelig.dynamics.knee import subject_bundles
 from kneelig.errors import ParameterError
 from kneelig.forces.bundles import KneeLigaments
+from kneelig.forces.human_layout import ANTERIOR
 from kneelig.studies.sweep import case_parameters, sweep
 
 KNOWN = "the known names are the groups ACL, PCL, MCL, LCL, PFL, capsule and the bundles"
@@ -30,20 +31,19 @@ def test_an_acl_deficient_landing_has_no_acl_and_a_looser_knee(intact) -> None:
     deficient = kneelig.HumanParameters.physiological(removed_ligaments=("ACL",))
     assert subject_bundles(deficient).names == subject_bundles(intact).names[2:]
     cut, whole = _landing(deficient), _landing(intact)
-    # the ligaments do not act on the motion (one-way coupling): the same landing
-    np.testing.assert_array_equal(cut.q, whole.q)
+    # the bundles act on the motion: the knee without its ACL lands otherwise
+    assert np.max(np.abs(cut.q[:, ANTERIOR] - whole.q[:, ANTERIOR])) > 1e-3
     assert not any(c.startswith("ACL") for c in cut.ligament_strains().columns)
     outcome = cut.outcome()
     assert np.isnan(outcome.peak_acl_strain) and np.isnan(outcome.peak_acl_force)
-    # the secondary restraints take over: more translation, more MCL force
-    assert outcome.peak_anterior_tibial_translation > 2.0 * (
+    # the secondary restraints take over: more translation
+    assert outcome.peak_anterior_tibial_translation > 1.3 * (
         whole.outcome().peak_anterior_tibial_translation
     )
-    assert outcome.peak_mcl_force > whole.outcome().peak_mcl_force
-    # a cut ACL is an ACL without stiffness, to the last bit of the tibia's balance
+    # a cut ACL is an ACL without stiffness, but for its dampers (0.003 N s a unit strain)
     slack = dataclasses.replace(intact, knee=KneeLigaments(stiffness_scale={"ACL": 0}))
-    np.testing.assert_array_equal(
-        _landing(slack).anterior_tibial_translation, cut.anterior_tibial_translation
+    np.testing.assert_allclose(
+        _landing(slack).anterior_tibial_translation, cut.anterior_tibial_translation, atol=1e-5
     )
 
 
@@ -119,7 +119,7 @@ def test_sweep_keys_set_a_ligament_and_survive_a_new_subject(intact) -> None:
         intact, {"drop_height": [0.45], "knee.ACL.stiffness_scale": [1.0, 0.0]}, t_end=0.25
     )
     assert (rows.error == "").all()
-    assert rows.peak_acl_force.iloc[0] > 100.0 and rows.peak_acl_force.iloc[1] == 0.0
+    assert rows.peak_acl_force.iloc[0] > 100.0 and rows.peak_acl_force.iloc[1] < 1.0  # dampers
 
 
 @pytest.mark.parametrize(

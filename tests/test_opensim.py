@@ -554,13 +554,14 @@ def human_states(count: int, seed: int, model: HumanLandingModel):
                 rng.uniform(-0.6, 0.6),
                 *rng.uniform(-1.5, 1.5, 1),
                 rng.uniform(-0.05, 0.05),
+                rng.uniform(-0.02, 0.02),
                 *rng.uniform(-1.5, 1.5, 2),
             ]
         )
         points = model.points(q)
         q[1] = -min(points["heel"][1], points["toe"][1]) - rng.uniform(0.0, 0.03)
         qd = np.concatenate(
-            [rng.uniform(-2.0, 2.0, 2), rng.uniform(-10.0, 10.0, 2), rng.uniform(-0.5, 0.5, 1)]
+            [rng.uniform(-2.0, 2.0, 2), rng.uniform(-10.0, 10.0, 2), rng.uniform(-0.5, 0.5, 2)]
         )
         qd = np.concatenate([qd, rng.uniform(-10.0, 10.0, 2)])
         states.append((float(t), q, qd))
@@ -613,10 +614,10 @@ def test_human_bodies_joints_and_gravity(human: HumanCase) -> None:
 
 def test_human_coordinates_are_the_urdf_joint_values(human: HumanCase) -> None:
     """Each body's origin in OpenSim is kneelig's point: the ankle (foot, shank), the femur's
-    end, past the distraction (ligament, thigh), and the hip (trunk); the COM is kneelig's."""
+    end, past both knee slides (anterior, thigh), and the hip (trunk); the COM is kneelig's."""
     model, state = load_human(human.osim)
     bodies = model.getBodySet()
-    origins = {"foot": "ankle", "shank": "ankle", "ligament": "knee_thigh", "thigh": "knee_thigh"}
+    origins = {"foot": "ankle", "shank": "ankle", "anterior": "knee_thigh", "thigh": "knee_thigh"}
     origins["trunk"] = "hip"
     worst = 0.0
     for _, q, qd in human_states(12, seed=3, model=human.model):
@@ -640,7 +641,7 @@ def test_human_mass_matrix_matches_opensim(human: HumanCase) -> None:
         set_state(model, state, t, q, qd, HUMAN_COORDINATES)
         matrix = opensim.Matrix()
         model.getMatterSubsystem().calcM(state, matrix)
-        full = np.array([[matrix.get(i, j) for j in range(7)] for i in range(7)])
+        full = np.array([[matrix.get(i, j) for j in range(8)] for i in range(8)])
         expected = human.model.mass_matrix(q)
         found = full[np.ix_(order, order)]
         worst = max(worst, float(np.linalg.norm(found - expected) / np.linalg.norm(expected)))
@@ -695,10 +696,10 @@ def human_inverse_dynamics(osim: Path, loads: Path | None, model: HumanLandingMo
     opensim_model, state = load_human(osim, loads)
     order = mobility_order(opensim_model, state, HUMAN_COORDINATES)
     solver = opensim.InverseDynamicsSolver(opensim_model)
-    found, expected, scale = np.empty((len(states), 7)), np.empty((len(states), 7)), []
+    found, expected, scale = np.empty((len(states), 8)), np.empty((len(states), 8)), []
     for row, (t, q, qd) in enumerate(states):
         set_state(opensim_model, state, t, q, qd, HUMAN_COORDINATES)
-        udot = opensim.Vector(7, 0.0)
+        udot = opensim.Vector(8, 0.0)
         for index, value in zip(order, model.accelerations(t, q, qd), strict=True):
             udot.set(index, float(value))
         tau = solver.solve(state, udot)
@@ -709,7 +710,7 @@ def human_inverse_dynamics(osim: Path, loads: Path | None, model: HumanLandingMo
             if isinstance(e, GroundContact)
         )
         expected[row] = model.generalized_forces(t, q, qd) - ground
-        gravity = model.nonlinear_effects(q, np.zeros(7))
+        gravity = model.nonlinear_effects(q, np.zeros(8))
         scale.append(
             np.linalg.norm(expected[row]) + np.linalg.norm(ground) + np.linalg.norm(gravity)
         )
@@ -755,7 +756,7 @@ def test_human_inverse_dynamics_at_random_contact_states(human: HumanCase, tmp_p
         nfev=0,
     )
     grf = result.ground_reaction()
-    assert np.all(grf[:, 1] >= 0.0) and np.count_nonzero(grf[:, 1]) >= count - 2
+    assert np.all(grf[:, 1] >= 0.0) and np.count_nonzero(grf[:, 1]) >= count - 3
     _, loads = write_ground_reaction(result, tmp_path / "grf.mot", tmp_path / "grf.xml")
     found, expected, scale = human_inverse_dynamics(human.osim, loads, human.model, states)
     error = float(np.max(np.linalg.norm(found - expected, axis=1) / scale))
@@ -802,13 +803,13 @@ HUMAN_GOOD = """\
 kneelig landing
 version=1
 nRows=2
-nColumns=8
+nColumns=9
 inDegrees=yes
 kneelig_model=human
 endheader
-time\tfoot_x\tfoot_y\tfoot_pitch\tankle\tknee_ligament\tknee\thip
-0\t0.01\t0.1\t35\t-35\t0\t13.9\t41.25
-0.001\t0.011\t0.09\t34\t-34\t0.001\t14.9\t42.25
+time\tfoot_x\tfoot_y\tfoot_pitch\tankle\tknee_ligament\tknee_anterior\tknee\thip
+0\t0.01\t0.1\t35\t-35\t0\t0.002\t13.9\t41.25
+0.001\t0.011\t0.09\t34\t-34\t0.001\t0.003\t14.9\t42.25
 """
 
 
@@ -836,7 +837,7 @@ def test_read_human_motion_good_file(tmp_path: Path) -> None:
     t, q = read_motion(path)
     np.testing.assert_array_equal(t, [0.0, 0.001])
     np.testing.assert_allclose(
-        q[0], [0.01, 0.1, *np.deg2rad([35, -35]), 0, *np.deg2rad([13.9, 41.25])]
+        q[0], [0.01, 0.1, *np.deg2rad([35, -35]), 0, 0.002, *np.deg2rad([13.9, 41.25])]
     )
     inferred = tmp_path / "no_header_line.mot"
     inferred.write_text(HUMAN_GOOD.replace("kneelig_model=human\n", ""), encoding="utf-8")

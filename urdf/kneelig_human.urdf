@@ -43,8 +43,8 @@
   <link name="ligament">
     <inertial>
       <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
-      <mass value="0.0014"/>
-      <inertia ixx="1.1003761938770997e-07" ixy="0.0" ixz="0.0" iyy="1.1003761938770997e-07" iyz="0.0" izz="1.1003761938770997e-07"/>
+      <mass value="1e-09"/>
+      <inertia ixx="1e-12" ixy="0.0" ixz="0.0" iyy="1e-12" iyz="0.0" izz="1e-12"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.0" rpy="0 0 0"/>
@@ -75,6 +75,13 @@
       <geometry><cylinder radius="0.12" length="0.5039999999999999"/></geometry>
       <material name="trunk"><color rgba="0.55 0.25 0.75 1"/></material>
     </visual>
+  </link>
+  <link name="anterior">
+    <inertial>
+      <origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>
+      <mass value="0.0014"/>
+      <inertia ixx="1.1003761938770997e-07" ixy="0.0" ixz="0.0" iyy="1.1003761938770997e-07" iyz="0.0" izz="1.1003761938770997e-07"/>
+    </inertial>
   </link>
   <joint name="foot_x" type="prismatic">
     <parent link="ground"/>
@@ -111,8 +118,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5" upper="0.5" effort="1e6" velocity="100"/>
   </joint>
-  <joint name="knee" type="revolute">
+  <joint name="knee_anterior" type="prismatic">
     <parent link="ligament"/>
+    <child link="anterior"/>
+    <origin xyz="0 0 0.0" rpy="0 0 0"/>
+    <axis xyz="-1 0 0"/>
+    <limit lower="-0.5" upper="0.5" effort="1e6" velocity="100"/>
+  </joint>
+  <joint name="knee" type="revolute">
+    <parent link="anterior"/>
     <child link="thigh"/>
     <origin xyz="0 0 0.0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>

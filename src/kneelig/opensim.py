@@ -164,14 +164,16 @@ GROUND_REACTION_BODY = "shank"
 """The body the paper model's ground reaction is applied to, at the ankle O (the feet are
 fixed)."""
 
-HUMAN_COORDINATES = ("foot_x", "foot_y", "foot_pitch", "ankle", "knee_ligament", "knee", "hip")
+HUMAN_COORDINATES = (
+    "foot_x", "foot_y", "foot_pitch", "ankle", "knee_ligament", "knee_anterior", "knee", "hip"
+)  # fmt: skip
 """The human model's OpenSim coordinates: its URDF's joints, in order (its own coordinates)."""
 
 HUMAN_ROTATIONS = frozenset({"foot_pitch", "ankle", "knee", "hip"})
 """The human model's rotational coordinates; ``foot_x``, ``foot_y`` and ``knee_ligament`` are
-translations [m]."""
+translations [m], as is ``knee_anterior``."""
 
-HUMAN_BODIES = ("base_x", "base_y", "foot", "shank", "ligament", "thigh", "trunk")
+HUMAN_BODIES = ("base_x", "base_y", "foot", "shank", "ligament", "anterior", "thigh", "trunk")
 """The human model's OpenSim bodies, parent to child (the URDF's links)."""
 
 HUMAN_GROUND_REACTION_BODY = "foot"
@@ -186,6 +188,7 @@ COORDINATE_RANGE = {
     "foot_pitch": 2.0 * math.pi,
     "ankle": 2.0 * math.pi,
     "knee_ligament": 0.5,
+    "knee_anterior": 0.5,
     "knee": 2.0 * math.pi,
     "hip": 2.0 * math.pi,
 }
@@ -209,11 +212,16 @@ _HUMAN_JOINTS = (
     ("foot_y", "base_x", "base_y", "translation2", _Y),  # URDF z
     ("foot_pitch", "base_y", "foot", "rotation1", _MINUS_Z),  # URDF +y
     ("ankle", "foot", "shank", "rotation1", _MINUS_Z),  # URDF +y
-    *_JOINTS[1:],
+    _JOINTS[1],
+    ("knee_anterior", "ligament", "anterior", "translation1", (-1.0, 0.0, 0.0)),  # URDF -x
+    ("knee", "anterior", "thigh", "rotation1", _Z),  # URDF -y
+    _JOINTS[3],
 )
 """The human model's joints, parent to child."""
 
-_COLOURS = {**COLOURS, "base_x": (0.5, 0.5, 0.5), "base_y": (0.5, 0.5, 0.5)}
+_COLOURS = {
+    **COLOURS, "base_x": (0.5, 0.5, 0.5), "base_y": (0.5, 0.5, 0.5), "anterior": (0.5, 0.5, 0.5)
+}  # fmt: skip
 """Display colour (RGB in [0, 1]) of each body, as in the URDF."""
 
 _RADII = {"shank": 0.045, "ligament": 0.052, "thigh": 0.065, "trunk": 0.12}
@@ -503,6 +511,7 @@ def write_model(model: LandingModel | HumanLandingModel, path: str | os.PathLike
         geometry: dict[str, tuple[str, Array, Array] | None] = {
             "base_x": None,
             "base_y": None,
+            "anterior": None,
             "foot": foot_box,
         }
         description = (

@@ -61,8 +61,9 @@ from dataclasses import dataclass, field
 from .. import _checks
 from ..forces.base import ForceElement
 from ..forces.bundles import KneeLigaments
-from ..forces.contact import BoneContact
+from ..forces.contact import BoneContact, PlateauContact
 from ..forces.ground import GroundContact
+from ..forces.human_layout import ANTERIOR, DISTRACTION
 from ..forces.joint_muscles import Balance, BodyGeometry, JointMuscles
 from ..forces.ligament import Ligament
 from .anthropometry import Segment, winter_segments
@@ -86,7 +87,17 @@ HEEL_FRACTION = -0.06 / 1.8
 METATARSAL_FRACTION = 0.15 / 1.8
 """The metatarsal-head contact point from the ankle, of body height [1] (gait2d)."""
 
-DISTRACTION = 4
+KNEE_TRANSLATION_DAMPING = 2000.0
+"""c_a [N s/m]: the damper on the tibia's anterior translation (both knees), for the soft
+tissues the bundles' one-sided dampers leave out: kneelig's choice, no published value found.
+About critical for the knee's anterior mode (2 √(k m) ≈ 1.4e3 N s/m at the drawer's stiffness
+of both knees, ~7e4 N/m, and the shank and foot's ~7 kg); without it the mode grows unstable
+under the patellar tendon's pull (the recovery's knee extension dislocates the tibia)."""
+
+TIBIAL_SLOPE = math.radians(5.7)
+"""α [rad]: the tibial plateau's posterior slope (MRI, medial 5.66° and lateral 5.69°: Mas Matas
+et al. 2021, Open J. Orthop. 11:233-248, n = 416)."""
+
 """Index of the knee distraction in the human model's coordinates."""
 
 STRENGTH_COEFFICIENTS = (0.095, 0.163, 0.161)
@@ -275,7 +286,7 @@ class HumanParameters:
     foot: FootGeometry
     ground: GroundContact
     joint_muscles: JointMuscles
-    ligament: Ligament = field(default_factory=lambda: Ligament(coordinate=DISTRACTION))
+    ligament: Ligament | None = None
     bone_contact: BoneContact | None = field(
         default_factory=lambda: BoneContact(coordinate=DISTRACTION)
     )
@@ -295,13 +306,14 @@ class HumanParameters:
             ("foot", FootGeometry),
             ("ground", GroundContact),
             ("joint_muscles", JointMuscles),
-            ("ligament", Ligament),
             ("knee", KneeLigaments),
         ):
             if not isinstance(getattr(self, name), kind):
                 raise _checks.ParameterError(name, f"must be a {kind.__name__}")
         if self.bone_contact is not None and not isinstance(self.bone_contact, BoneContact):
             raise _checks.ParameterError("bone_contact", "must be a BoneContact or None")
+        if self.ligament is not None and not isinstance(self.ligament, Ligament):
+            raise _checks.ParameterError("ligament", "must be a Ligament or None")
         for name in ("ligament", "bone_contact"):
             element = getattr(self, name)
             if element is not None and element.coordinate != DISTRACTION:
@@ -355,6 +367,7 @@ class HumanParameters:
             recovery_time=c.recovery_time,
             gravity_support=body,
             extensor_clamp=EXTENSOR_CLAMP,
+            tendons=True,
             balance=Balance(
                 body=body,
                 com_stiffness=COM_STIFFNESS * weight,
@@ -379,9 +392,24 @@ class HumanParameters:
         )
 
     def force_elements(self) -> tuple[ForceElement, ...]:
-        """Ground, joint muscles, ligament (and bone contact): what the human model sums."""
-        elements: tuple[ForceElement, ...] = (self.ground, self.joint_muscles, self.ligament)
-        return elements if self.bone_contact is None else (*elements, self.bone_contact)
+        """What the human model sums: ground, joint muscles, the knee's bundles and plateau.
+
+        The knee's ligament bundles (:class:`~kneelig.dynamics.knee.BundleKnee`, both knees,
+        with :attr:`knee`'s settings) and, with a bone contact, its law on the sloped tibial
+        plateau (:class:`~kneelig.forces.contact.PlateauContact`); an equivalent
+        :attr:`ligament` on the distraction too, if one is set (none by default).
+        """
+        from ..dynamics.knee import BundleKnee, subject_bundles  # the knee imports this module
+
+        elements: tuple[ForceElement, ...] = (
+            self.ground,
+            self.joint_muscles,
+            BundleKnee(subject_bundles(self), translation_damping=KNEE_TRANSLATION_DAMPING),
+        )
+        if self.bone_contact is not None:
+            plateau = PlateauContact(self.bone_contact, TIBIAL_SLOPE, DISTRACTION, ANTERIOR)
+            elements = (*elements, plateau)
+        return elements if self.ligament is None else (*elements, self.ligament)
 
     @property
     def total_mass(self) -> float:

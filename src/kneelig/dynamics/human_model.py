@@ -2,14 +2,15 @@ r"""The human landing model: a foot that can leave the ground, joint muscles, th
 
 Coordinates (Pinocchio's joint coordinates of :mod:`kneelig.dynamics.human_urdf`)::
 
-    q = [x, y, φ, θa, d, θk, θh]      [m, m, rad, rad, m, rad, rad]
+    q = [x, y, φ, θa, d, a, θk, θh]      [m, m, rad, rad, m, m, rad, rad]
 
               D  shoulder
              /   θ3 = θh - θk + θ1       (trunk, forward lean positive)
             C  hip
              \       θk = knee flexion
-              B  (d: knee distraction along the shank, as the paper's x)
-             /   θ1 = φ + θa             (shank, knee in front of the ankle positive)
+              B  (d: knee distraction along the shank, as the paper's x; a: the tibia's
+             /       anterior translation under the femur, across the shank)
+                 θ1 = φ + θa             (shank, knee in front of the ankle positive)
             O  ankle (x, y)
       heel __/\____ metatarsal heads     φ: foot pitch, positive toes down
     ----------------------------- floor, Y = 0
@@ -21,8 +22,10 @@ with the foot flat is φ = θa = θk = θh = 0. The paper's segment angles follo
 
 Equations of motion: :math:`M(q)\ddot q + h(q, \dot q) = Q(t, q, \dot q)` from Pinocchio (CRBA,
 RNEA, ABA) on the URDF, with Q the sum of the force elements: the foot-ground contact
-(:mod:`kneelig.forces.ground`), the joint muscles (:mod:`kneelig.forces.joint_muscles`), the
-knee ligament and the bone contact on d. The ground reaction is the contact's force on the foot.
+(:mod:`kneelig.forces.ground`), the joint muscles (:mod:`kneelig.forces.joint_muscles`, with the
+patellar tendon's and hamstrings' pull on the tibia), the knee's ligament bundles
+(:class:`~kneelig.dynamics.knee.BundleKnee`) and the tibial plateau's contact on (d, a). The
+ground reaction is the contact's force on the foot. The indices: :mod:`kneelig.forces.human_layout`.
 """
 
 from __future__ import annotations
@@ -39,19 +42,19 @@ from ..body.human import HumanParameters
 from ..errors import ParameterError
 from ..forces.base import ForceElement
 from ..forces.ground import GroundContact
+from ..forces.human_layout import DISTRACTION, JOINTS, KNEE, SIZE
 from .chain import ChainModel, JointSpaceDynamics
 from .human_urdf import human_urdf_string
 
 Array = NDArray[np.float64]
 
-JOINT_NAMES = ("foot_x", "foot_y", "foot_pitch", "ankle", "knee_ligament", "knee", "hip")
+JOINT_NAMES = (
+    "foot_x", "foot_y", "foot_pitch", "ankle", "knee_ligament", "knee_anterior", "knee", "hip"
+)  # fmt: skip
 """The URDF's joint names, in order: the human model's coordinates."""
 
-COORDINATE_NAMES = ("x", "y", "foot_angle", "ankle", "distraction", "knee", "hip")
+COORDINATE_NAMES = ("x", "y", "foot_angle", "ankle", "distraction", "anterior", "knee", "hip")
 """Short names of the human model's coordinates."""
-
-JOINTS = (3, 5, 6)
-"""Indices of ankle dorsiflexion, knee flexion and hip flexion."""
 
 
 class HumanLandingModel(ChainModel):
@@ -65,7 +68,7 @@ class HumanLandingModel(ChainModel):
         The force elements; default ``parameters.force_elements()``.
     """
 
-    size = 7
+    size = SIZE
 
     recovery_tolerance = math.radians(5.0)
     """Recovered: every segment within 5° of vertical (kneelig's choice: quiet standing leans the
@@ -100,7 +103,7 @@ class HumanLandingModel(ChainModel):
     @property
     def distraction_index(self) -> int:
         """Index of the knee distraction d in q."""
-        return 4
+        return DISTRACTION
 
     @property
     def total_mass(self) -> float:
@@ -128,7 +131,7 @@ class HumanLandingModel(ChainModel):
 
     # -- dynamics ----------------------------------------------------------------------------
     def state_derivative(self, t: float, y: Array) -> Array:
-        """dy/dt of y = [q, qd, W_in, W_diss] (16,), the kernels' fast path; not checked."""
+        """dy/dt of y = [q, qd, W_in, W_diss] (18,), the kernels' fast path; not checked."""
         return self._fast.state_derivative(t, y)
 
     def jacobian_function(self) -> Callable[[float, Array], Array]:
@@ -137,30 +140,31 @@ class HumanLandingModel(ChainModel):
 
     def reference_state_derivative(self, t: float, y: Array) -> Array:
         """The readable :meth:`state_derivative`: the elements' laws summed, one ABA."""
-        q, qd = y[:7], y[7:14]
-        force = np.zeros(7)
+        n = SIZE
+        q, qd = y[:n], y[n : 2 * n]
+        force = np.zeros(n)
         for element in self.force_elements:
             force += element.generalized_force(t, q, qd)
-        dy = np.empty(16)
-        dy[:7] = qd
-        dy[7:14] = pin.aba(self.pin_model, self.pin_data, q, qd, force)
-        dy[14] = sum(float(e.input_power(t, q, qd)) for e in self.force_elements)
-        dy[15] = sum(float(e.dissipated_power(q, qd)) for e in self.force_elements)
+        dy = np.empty(2 * n + 2)
+        dy[:n] = qd
+        dy[n : 2 * n] = pin.aba(self.pin_model, self.pin_data, q, qd, force)
+        dy[2 * n] = sum(float(e.input_power(t, q, qd)) for e in self.force_elements)
+        dy[2 * n + 1] = sum(float(e.dissipated_power(q, qd)) for e in self.force_elements)
         return dy
 
     def generalized_forces(self, t: float, q: ArrayLike, qd: ArrayLike) -> Array:
-        """Q: the sum of the elements' generalized forces [N, N, N m, N m, N, N m, N m], (7,)."""
+        """Q: the elements' generalized forces summed [N, N, N m, N m, N, N, N m, N m], (8,)."""
         time = _checks.finite("t", t)
-        q, qd = _checks.state("q", q, 7), _checks.state("qd", qd, 7)
+        q, qd = _checks.state("q", q, SIZE), _checks.state("qd", qd, SIZE)
         return np.asarray(sum(e.generalized_force(time, q, qd) for e in self.force_elements))
 
     def accelerations(self, t: float, q: ArrayLike, qd: ArrayLike) -> Array:
-        """q̈ (7,): entries 7..14 of :meth:`state_derivative` at [q, qd, 0, 0]."""
+        """q̈ (8,): entries 8..16 of :meth:`state_derivative` at [q, qd, 0, 0]."""
         time = _checks.finite("t", t)
-        return self.state_derivative(time, self.augmented_state(q, qd))[7:14]
+        return self.state_derivative(time, self.augmented_state(q, qd))[SIZE : 2 * SIZE]
 
     def accelerations_along(self, t: ArrayLike, q: ArrayLike, qd: ArrayLike) -> Array:
-        """q̈ at each sample: the elements' forces in one pass, one ABA a sample; (N, 7)."""
+        """q̈ at each sample: the elements' forces in one pass, one ABA a sample; (N, 8)."""
         times = np.asarray(t, dtype=float)
         q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
         force = np.zeros(q.shape)
@@ -171,31 +175,31 @@ class HumanLandingModel(ChainModel):
         return np.array([aba(model, data, a, b, c) for a, b, c in rows]).reshape(q.shape)
 
     def mass_matrix(self, q: ArrayLike) -> Array:
-        """M(q) (7, 7) [kg, kg m, kg m²], symmetric positive definite (CRBA)."""
-        q = _checks.state("q", q, 7)
+        """M(q) (8, 8) [kg, kg m, kg m²], symmetric positive definite (CRBA)."""
+        q = _checks.state("q", q, SIZE)
         m = pin.crba(self.pin_model, self.pin_data, q)
         return np.asarray(np.triu(m) + np.triu(m, 1).T)
 
     def nonlinear_effects(self, q: ArrayLike, qd: ArrayLike) -> Array:
-        """h(q, q̇) = C q̇ + G (7,), from RNEA at zero acceleration."""
-        q, qd = _checks.state("q", q, 7), _checks.state("qd", qd, 7)
-        return np.asarray(pin.rnea(self.pin_model, self.pin_data, q, qd, np.zeros(7)))
+        """h(q, q̇) = C q̇ + G (8,), from RNEA at zero acceleration."""
+        q, qd = _checks.state("q", q, SIZE), _checks.state("qd", qd, SIZE)
+        return np.asarray(pin.rnea(self.pin_model, self.pin_data, q, qd, np.zeros(SIZE)))
 
     # -- kinematics and energy -----------------------------------------------------------
     def kinetic_energies(self, q: ArrayLike, qd: ArrayLike) -> Array:
-        """½ qdᵀ M qd [J] at each sample: (N, 7) -> (N,)."""
+        """½ qdᵀ M qd [J] at each sample: (N, 8) -> (N,)."""
         model, data, energy = self.pin_model, self.pin_data, pin.computeKineticEnergy
         rows = zip(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), strict=True)
         return np.array([energy(model, data, a, b) for a, b in rows])
 
     def com_positions(self, q: ArrayLike) -> Array:
-        """Whole-body COM (X, Y) [m] at each sample: (N, 7) -> (N, 2)."""
+        """Whole-body COM (X, Y) [m] at each sample: (N, 8) -> (N, 2)."""
         model, data = self.pin_model, self.pin_data
         coms = [pin.centerOfMass(model, data, row) for row in np.asarray(q, dtype=float)]
         return np.array([[c[0], c[2]] for c in coms])
 
     def com_velocities(self, q: ArrayLike, qd: ArrayLike) -> Array:
-        """Whole-body COM velocity (Ẋ, Ẏ) [m/s] at each sample: (N, 7) -> (N, 2)."""
+        """Whole-body COM velocity (Ẋ, Ẏ) [m/s] at each sample: (N, 8) -> (N, 2)."""
         model, data = self.pin_model, self.pin_data
         out = []
         for a, b in zip(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), strict=True):
@@ -204,14 +208,14 @@ class HumanLandingModel(ChainModel):
         return np.array(out)
 
     def segment_angles(self, q: ArrayLike) -> Array:
-        """The paper's (θ1, θ2, θ3) [rad] of shank, thigh and trunk: (..., 7) -> (..., 3)."""
+        """The paper's (θ1, θ2, θ3) [rad] of shank, thigh and trunk: (..., 8) -> (..., 3)."""
         q = np.asarray(q, dtype=float)
         theta1 = q[..., 2] + q[..., 3]
-        theta2 = q[..., 5] - theta1
-        return np.stack([theta1, theta2, q[..., 6] - theta2], axis=-1)
+        theta2 = q[..., KNEE] - theta1
+        return np.stack([theta1, theta2, q[..., KNEE + 1] - theta2], axis=-1)
 
     def joint_angles(self, q: ArrayLike) -> Array:
-        """(ankle dorsiflexion, knee flexion, hip flexion) [rad]: (..., 7) -> (..., 3)."""
+        """(ankle dorsiflexion, knee flexion, hip flexion) [rad]: (..., 8) -> (..., 3)."""
         return np.asarray(np.asarray(q, dtype=float)[..., JOINTS])
 
     def joint_moments_along(self, t: ArrayLike, q: ArrayLike, qd: ArrayLike) -> Array:
@@ -220,8 +224,8 @@ class HumanLandingModel(ChainModel):
         The joint torques the elements apply at ankle, knee and hip (with M q̈ + h = Q these
         equal the inverse-dynamics moments), with the sign turned to extensor positive.
         """
-        q = _checks.trajectory("q", q, 7)
-        qd = _checks.trajectory("qd", qd, 7, rows=q.shape[0])
+        q = _checks.trajectory("q", q, SIZE)
+        qd = _checks.trajectory("qd", qd, SIZE, rows=q.shape[0])
         times = np.asarray(t, dtype=float)
         force = sum(e.generalized_forces(times, q, qd) for e in self.force_elements)
         moments: Array = -np.asarray(force)[..., JOINTS]
@@ -276,7 +280,8 @@ class HumanLandingModel(ChainModel):
 
         u1, u2, u3 = unit(theta1), unit(-theta2), unit(theta3)
         knee = ankle + shank.length * u1
-        knee_thigh = knee + q[..., 4, None] * u1
+        across = np.stack([np.cos(theta1), -np.sin(theta1)], axis=-1)  # the shank's anterior
+        knee_thigh = knee + q[..., DISTRACTION, None] * u1 - q[..., DISTRACTION + 1, None] * across
         hip = knee_thigh + thigh.length * u2
         toe = self.parameters.foot.toe
         return {

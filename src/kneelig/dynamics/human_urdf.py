@@ -5,16 +5,20 @@ Links and joints (world x anterior, z up, y to the subject's left)::
     ground --foot_x (prismatic, x)--> base_x --foot_y (prismatic, z)--> base_y
            --foot_pitch (revolute, +y)--> foot --ankle (revolute, +y)--> shank
            --knee_ligament (prismatic, +z of the shank)--> ligament
+           --knee_anterior (prismatic, -x of the shank)--> anterior
            --knee (revolute, -y)--> thigh --hip (revolute, +y)--> trunk
 
 The joint coordinates are the human model's coordinates (:mod:`kneelig.dynamics.human_model`):
 the ankle's position (x, y), the foot's pitch φ (positive toes down), ankle dorsiflexion, the
-knee distraction, knee flexion and hip flexion. The foot frame has its origin at the ankle and
+knee distraction d and the tibia's anterior translation a (:mod:`kneelig.dynamics.knee`'s),
+knee flexion and hip flexion. The foot frame has its origin at the ankle and
 its x axis along the sole; the shank, ligament, thigh and trunk links are those of
 :mod:`kneelig.dynamics.urdf` (the same inertials, :func:`~kneelig.dynamics.urdf.leg_inertials`).
 
-The two base links between the world and the foot carry :data:`BASE_LINK_MASS` each (MuJoCo
-refuses massless moving links); that is 1.4e-11 of a 70 kg body, below every tolerance of the
+The two base links between the world and the foot, and the ``ligament`` link between the knee's
+two slides, carry :data:`BASE_LINK_MASS` each (MuJoCo refuses massless moving links; the paper's
+ligament-link mass is the ``anterior`` link's, at the femur's origin); that is 4e-11 of a 70 kg
+body, below every tolerance of the
 tests, and it is part of the model (its total mass includes it).
 """
 
@@ -52,11 +56,15 @@ def human_link_inertials(
     # about the COM: i about y (sagittal) and about the sole's normal, a tenth about the sole
     tensor = i * (np.eye(3) - 0.9 * np.outer(direction, direction))
     base = (BASE_LINK_MASS, np.zeros(3), BASE_LINK_INERTIA * np.eye(3))
+    legs = leg_inertials(shank, thigh, trunk)
     return {
         "base_x": base,
         "base_y": base,
         "foot": (foot.mass, foot.com * direction, tensor),
-        **leg_inertials(shank, thigh, trunk),
+        **legs,
+        # the paper's ligament link's mass sits at the femur's origin: past both slides
+        "ligament": base,
+        "anterior": legs["ligament"],
     }
 
 
@@ -81,11 +89,12 @@ def human_urdf_string(parameters: HumanParameters) -> str:
         + "  </link>\n",
     ]
     parts += leg_links((shank, thigh, trunk), inertials)
+    parts.append('  <link name="anterior">\n' + _inertial(*inertials["anterior"]) + "  </link>\n")
     parts += [
         _joint("foot_x", "prismatic", "ground", "base_x", 0.0, "1 0 0", travel=100.0),
         _joint("foot_y", "prismatic", "base_x", "base_y", 0.0, "0 0 1", travel=100.0),
         _joint("foot_pitch", "revolute", "base_y", "foot", 0.0, "0 1 0"),
-        *leg_joints("foot", shank.length, thigh.length),
+        *leg_joints("foot", shank.length, thigh.length, anterior=True),
         "</robot>\n",
     ]
     return "".join(parts)

@@ -68,6 +68,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -76,7 +77,9 @@ from numpy.typing import ArrayLike, NDArray
 from ..body.human import HumanParameters
 from ..body.parameters import Parameters
 from ..errors import ParameterError
+from ..forces.base import ArrayLaw, Kernel, require_size
 from ..forces.bundles import SMOOTH_DAMPING_STRAIN, KneeBundles, leg_scale
+from ..forces.human_layout import ANTERIOR, DISTRACTION, KNEE, SIZE
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -204,6 +207,18 @@ def _lengths_and_derivatives(
     return lengths, np.stack([d_phi, -u[..., 0], u[..., 1]], axis=-1)
 
 
+def bundle_lengths_and_speeds(
+    bundles: KneeBundles, pose: ArrayLike, rates: ArrayLike
+) -> tuple[Array, Array]:
+    """Each bundle's length L [m] and lengthening speed L̇ [m/s] at (φ, a, d) and its rates.
+
+    ``pose`` and ``rates`` of shape (..., 3); results (..., n).
+    """
+    pose, rates = np.asarray(pose, dtype=float), np.asarray(rates, dtype=float)
+    lengths, slopes = _lengths_and_derivatives(bundles, pose[..., 0], pose[..., 1], pose[..., 2])
+    return lengths, np.einsum("...ij,...j->...i", slopes, rates)
+
+
 def knee_forces(
     bundles: KneeBundles, pose: ArrayLike, rates: ArrayLike
 ) -> tuple[Array, Array, Array]:
@@ -292,6 +307,99 @@ def knee_kernel(
         return q_phi, q_a, q_d, p_diss
 
     return kernel
+
+
+@dataclass(frozen=True, eq=False)
+class BundleKnee(ArrayLaw):
+    r"""The knee's ligament bundles acting on the human model's knee: flexion, a and d.
+
+    :func:`knee_forces` of the bundles at the pose (φ, a, d) = (q_knee, q_anterior,
+    q_distraction), times ``knees``: the human model lumps both legs, so its one knee carries
+    the bundles of two (the strains are each knee's; each knee's force is half the chain's).
+    The springs store :math:`V`, the dampers dissipate :math:`P_{diss}`, so that
+    :math:`Q \cdot \dot q = -\dot V - P_{diss}`.
+
+    Attributes
+    ----------
+    bundles
+        The knee's bundles (one knee).
+    knees
+        How many knees the chain's knee stands for (2: both legs), > 0.
+    translation_damping
+        :math:`c_a` [N s/m], >= 0: a viscous damper on the anterior translation,
+        :math:`Q_a \mathrel{-}= c_a \dot a` (the chain's, both knees), for the soft tissues
+        (menisci, capsule, cartilage) that the bundles' one-sided dampers leave out.
+    """
+
+    bundles: KneeBundles
+    knees: float = 2.0
+    translation_damping: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.bundles, KneeBundles):
+            raise ParameterError("knee.bundles", "must be KneeBundles")
+        if not (
+            isinstance(self.knees, int | float) and self.knees > 0 and math.isfinite(self.knees)
+        ):
+            raise ParameterError("knee.knees", f"must be a positive number, got {self.knees!r}")
+        damping = self.translation_damping
+        if not (isinstance(damping, int | float) and damping >= 0 and math.isfinite(damping)):
+            raise ParameterError(
+                "knee.translation_damping", f"must be a finite number >= 0, got {damping!r}"
+            )
+
+    def _pose(self, q: ArrayLike, qd: ArrayLike) -> tuple[Array, Array]:
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        pose = np.stack([q[..., KNEE], q[..., ANTERIOR], q[..., DISTRACTION]], axis=-1)
+        rates = np.stack([qd[..., KNEE], qd[..., ANTERIOR], qd[..., DISTRACTION]], axis=-1)
+        return pose, rates
+
+    def generalized_force(self, t: float, q: Array, qd: Array) -> Array:
+        """Q at knee flexion, a and d [N m, N, N]; shape of ``q``."""
+        pose, rates = self._pose(q, qd)
+        generalized = knee_forces(self.bundles, pose, rates)[0]
+        force = np.zeros(np.shape(q))
+        force[..., KNEE] = self.knees * generalized[..., 0]
+        force[..., ANTERIOR] = (
+            self.knees * generalized[..., 1]
+            - self.translation_damping * np.asarray(qd, dtype=float)[..., ANTERIOR]
+        )
+        force[..., DISTRACTION] = self.knees * generalized[..., 2]
+        return force
+
+    def potential_energy(self, q: ArrayLike) -> Array:
+        """The springs' energy [J], both knees."""
+        pose, rates = self._pose(q, np.zeros(np.shape(q)))
+        return np.asarray(self.knees * knee_forces(self.bundles, pose, rates)[1])
+
+    def dissipated_power(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """The dampers' power [W], both knees, >= 0."""
+        pose, rates = self._pose(q, qd)
+        damper = self.translation_damping * rates[..., 1] ** 2
+        return np.asarray(self.knees * knee_forces(self.bundles, pose, rates)[2] + damper)
+
+    def coordinates_read(self, size: int) -> tuple[int, ...]:
+        """The knee's flexion, a and d."""
+        return (DISTRACTION, ANTERIOR, KNEE)
+
+    def kernel(self, size: int) -> Kernel:
+        """:func:`knee_kernel` of the bundles, times ``knees`` (see :mod:`kneelig.forces.base`)."""
+        require_size(self, size, SIZE, "human model")
+        inner, knees, n = knee_kernel(self.bundles), float(self.knees), SIZE
+        c_a = float(self.translation_damping)
+
+        def bundle_knee(t: float, s: Sequence[float]) -> tuple[float, ...]:
+            q_phi, q_a, q_d, p_diss = inner(
+                s[KNEE], s[ANTERIOR], s[DISTRACTION], s[n + KNEE], s[n + ANTERIOR],
+                s[n + DISTRACTION],
+            )  # fmt: skip
+            rate = s[n + ANTERIOR]
+            return (
+                0.0, 0.0, 0.0, 0.0, knees * q_d, knees * q_a - c_a * rate, knees * q_phi, 0.0,
+                0.0, knees * p_diss + c_a * rate * rate,
+            )  # fmt: skip
+
+        return bundle_knee
 
 
 def subject_bundles(

@@ -1,7 +1,9 @@
 r"""The four ligaments in a human landing: the tibia's quasi-static balance under the knee's loads.
 
-The human model's knee (:mod:`kneelig.dynamics.human_model`) is a hinge with a distraction
-coordinate; its tibia cannot slide forward. This module lets it, *quasi-statically*: at every
+The human model's knee slides in its dynamics (:class:`~kneelig.dynamics.knee.BundleKnee` on
+its anterior translation and distraction); this module serves a human model built without
+those bundles (custom force elements, a hinge-like knee), and the anterior drawer's statics
+(:mod:`kneelig.studies.laxity`). It lets the tibia slide *quasi-statically*: at every
 sample of a landing it takes the loads that cross the knee from the integrated motion and finds
 the anterior position a [m] of the tibia (the frames and the sign of a are those of
 :mod:`kneelig.dynamics.knee`) at which the Lenhart et al. (2015) bundles
@@ -47,26 +49,9 @@ solved for a by bisection at every sample. Where N would be negative (the knee p
 the contact is off, N = 0 and only the X_T balance is solved (the distraction that would follow
 is not modelled; :attr:`KneeLoading.contact` marks those samples).
 
-Constants (``kneelig.data``, ``human_model_constants.csv``, with their status)
-----------------------------------------------------------------------------
-==================  =========================================================  ========
-α                   5.7°: MRI, medial 5.66° and lateral 5.69° (Mas Matas et   excerpt
-                    al. 2021, Open J. Orthop. 11:233-248, n = 416)
-φ0                  60°: the tendon turns from anterior to posterior (DeFrate  excerpt
-                    et al. 2007, J. Biomech. 40(8):1716-1722)
-β0                  20° at full extension (van Eijden et al. 1985)             recalled
-r(φ)                47.1 mm at 10° to 31.5 mm at 50° of flexion, linear and    excerpt
-                    held outside: the effective quadriceps moment arm of
-                    males in vivo (PMC4662057), taken as the tendon's
-r_h                 32.5 mm: the mean of semitendinosus 40-55, semi-          excerpt
-                    membranosus 20-40 and biceps femoris 20 mm (after Spoor
-                    and van Leeuwen 1992), held constant (the biceps' is
-                    constant over flexion: Visser et al. 1990)
-γ(φ)                the flexion, from the hamstrings' course along the        kneelig
-                    thigh; their posterior pull on the tibia grows with
-                    flexion (Maniar et al. 2022: it unloads the ACL only
-                    beyond about 20-30°)
-==================  =========================================================  ========
+Constants: the plateau's slope α is :data:`kneelig.body.human.TIBIAL_SLOPE` (Mas Matas et al.
+2021); the tendon's and the hamstrings' lines and moment arms are those of
+:mod:`kneelig.forces.knee_tendons`, where their sources are listed.
 """
 
 from __future__ import annotations
@@ -86,52 +71,24 @@ from .knee import bundle_lengths, bundle_spring_forces
 if TYPE_CHECKING:
     from .human_model import HumanLandingModel
 
+from ..body.human import TIBIAL_SLOPE
+from ..forces.knee_tendons import (
+    HAMSTRING_MOMENT_ARM,
+    hamstring_angle,
+    tendon_angle,
+    tendon_moment_arm,
+)
+
 Array = NDArray[np.float64]
 
-PLATEAU_SLOPE = math.radians(5.7)
+PLATEAU_SLOPE = TIBIAL_SLOPE
 """α [rad]: the tibial plateau's posterior slope (Mas Matas et al. 2021, MRI mean)."""
-
-TENDON_ANGLE_EXTENDED = math.radians(20.0)
-"""β0 [rad]: the patellar tendon's anterior angle to the tibial axis at full extension
-(van Eijden et al. 1985, recalled)."""
-
-TENDON_ZERO_FLEXION = math.radians(60.0)
-"""φ0 [rad]: the flexion where the patellar tendon turns posterior (DeFrate et al. 2007)."""
-
-TENDON_MOMENT_ARM = ((math.radians(10.0), 0.0471), (math.radians(50.0), 0.0315))
-"""(flexion [rad], moment arm [m]) at the two ends of the in-vivo range (PMC4662057, males)."""
-
-HAMSTRING_MOMENT_ARM = 0.0325
-"""r_h [m]: the hamstrings' moment arm about the knee, the mean of the semitendinosus (40-55 mm),
-semimembranosus (20-40 mm) and biceps femoris (20 mm) ranges after Spoor and van Leeuwen (1992),
-held constant with flexion (the biceps' is constant: Visser et al. 1990)."""
 
 SEARCH = 0.05
 """The tibia's anterior position is searched within ±SEARCH [m] of the flexion centre."""
 
 BISECTIONS = 60
 """Bisection steps: 2 SEARCH / 2^60 ≈ 1e-19 m."""
-
-
-def tendon_angle(flexion: ArrayLike) -> Array:
-    """β(φ) = β0 (1 - φ/φ0) [rad], the patellar tendon's anterior angle to the tibial axis."""
-    angle: Array = TENDON_ANGLE_EXTENDED * (
-        1.0 - np.asarray(flexion, dtype=float) / TENDON_ZERO_FLEXION
-    )
-    return angle
-
-
-def tendon_moment_arm(flexion: ArrayLike) -> Array:
-    """r(φ) [m]: linear between the two in-vivo points, held constant outside them."""
-    (x0, r0), (x1, r1) = TENDON_MOMENT_ARM
-    arm: Array = np.asarray(np.interp(np.asarray(flexion, dtype=float), [x0, x1], [r0, r1]))
-    return arm
-
-
-def hamstring_angle(flexion: ArrayLike) -> Array:
-    """γ(φ) = max(φ, 0) [rad], the hamstrings' posterior angle to the tibial axis."""
-    angle: Array = np.maximum(np.asarray(flexion, dtype=float), 0.0)
-    return angle
 
 
 def tibial_balance(

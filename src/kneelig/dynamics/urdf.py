@@ -188,16 +188,24 @@ def leg_links(
     return parts
 
 
-def leg_joints(ankle_parent: str, shank_length: float, thigh_length: float) -> list[str]:
+def leg_joints(
+    ankle_parent: str, shank_length: float, thigh_length: float, anterior: bool = False
+) -> list[str]:
     """The ankle, knee-ligament, knee and hip joints of the URDF text (both models' chains).
 
     The ankle joins ``ankle_parent`` (``"ground"`` for the paper's model, ``"foot"`` for the
-    human model) to the shank; lengths [m].
+    human model) to the shank; lengths [m]. With ``anterior`` (the human model) a prismatic
+    ``knee_anterior`` joint between ``ligament`` and a link ``anterior`` moves the femur
+    along the shank's -x by the tibia's anterior translation a (the tibia forward under the
+    femur is the femur back over the tibia), before the knee's rotation.
     """
+    knee_parent = "anterior" if anterior else "ligament"
+    slide = [_joint("knee_anterior", "prismatic", "ligament", "anterior", 0.0, "-1 0 0")]
     return [
         _joint("ankle", "revolute", ankle_parent, "shank", 0.0, "0 1 0"),
         _joint("knee_ligament", "prismatic", "shank", "ligament", shank_length, "0 0 1"),
-        _joint("knee", "revolute", "ligament", "thigh", 0.0, "0 -1 0"),
+        *(slide if anterior else []),
+        _joint("knee", "revolute", knee_parent, "thigh", 0.0, "0 -1 0"),
         _joint("hip", "revolute", "thigh", "trunk", thigh_length, "0 1 0"),
     ]
 

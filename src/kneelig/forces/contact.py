@@ -221,3 +221,135 @@ class BoneContact(ArrayLaw):
             return (*before, force, *after, 0.0, -(force - elastic) * v)
 
         return contact
+
+
+@dataclass(frozen=True)
+class PlateauContact(ArrayLaw):
+    r"""The bone contact on the human model's sloped tibial plateau: on (d, a) together.
+
+    The plateau falls posteriorly by the slope α, so the femur's gap to it is
+
+    .. math::
+
+        g = d \cos\alpha + a \sin\alpha ,
+
+    with d the knee's distraction and a the tibia's anterior translation
+    (:mod:`kneelig.dynamics.knee`): pulled apart (d > 0) it opens, and with the tibia forward
+    (a > 0) the femur sits over the lower, posterior part of the slope. For g < 0 the
+    :class:`BoneContact` law presses along the plateau's normal with :math:`F_c(g, \dot g)`:
+
+    .. math::
+
+        Q_d = F_c \cos\alpha, \qquad Q_a = F_c \sin\alpha ,
+
+    so that a compression drives the tibia forward, as on the real plateau. Its potential and
+    dissipation are those of :class:`BoneContact` at (g, ġ). With α = 0 it is the bone contact
+    on d alone.
+
+    Attributes
+    ----------
+    contact
+        The cartilage law (stiffness, exponent, damping; its ``coordinate`` is not used).
+    slope
+        α [rad], in (-π/2, π/2).
+    distraction, anterior
+        The indices of d and a in the model's coordinates.
+    """
+
+    contact: BoneContact = BoneContact()
+    slope: float = 0.0
+    distraction: int = 4
+    anterior: int = 5
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.contact, BoneContact):
+            raise _checks.ParameterError("plateau.contact", "must be a BoneContact")
+        slope = _checks.finite("plateau.slope", self.slope)
+        if not abs(slope) < math.pi / 2:
+            raise _checks.ParameterError("plateau.slope", f"must lie in (-π/2, π/2), got {slope}")
+        object.__setattr__(self, "slope", slope)
+        for name in ("distraction", "anterior"):
+            index = _checks.integer(f"plateau.{name}", getattr(self, name), 0)
+            object.__setattr__(self, name, index)
+        if self.distraction == self.anterior:
+            raise _checks.ParameterError("plateau.anterior", "must differ from the distraction")
+
+    def gap(self, q: ArrayLike, qd: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(g, ġ) [m, m/s] of states (n,) or (N, n)."""
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        c, s = math.cos(self.slope), math.sin(self.slope)
+        i, j = self.distraction, self.anterior
+        return q[..., i] * c + q[..., j] * s, qd[..., i] * c + qd[..., j] * s
+
+    def generalized_force(
+        self, t: float, q: NDArray[np.float64], qd: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Q_d = F_c cos α, Q_a = F_c sin α [N], the rest 0; shape of ``q``."""
+        g, rate = self.gap(q, qd)
+        pressure = self.contact.force(g, rate)
+        force = np.zeros(np.shape(q))
+        force[..., self.distraction] = pressure * math.cos(self.slope)
+        force[..., self.anterior] = pressure * math.sin(self.slope)
+        return force
+
+    def potential_energy(self, q: ArrayLike) -> NDArray[np.float64]:
+        """V_c(g) [J]."""
+        g, _ = self.gap(q, np.zeros(np.shape(q)))
+        depth = np.maximum(-g, 0.0)
+        c = self.contact
+        return np.asarray(c.stiffness * depth ** (c.exponent + 1) / (c.exponent + 1))
+
+    def dissipated_power(self, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+        """(F_c - k_c δ^n) δ̇ [W] at δ = -g, >= 0."""
+        g, rate = self.gap(q, qd)
+        depth = np.maximum(-g, 0.0)
+        elastic = self.contact.stiffness * depth**self.contact.exponent
+        return np.asarray(np.where(g >= 0.0, 0.0, (self.contact.force(g, rate) - elastic) * -rate))
+
+    def check_states(
+        self, size: int
+    ) -> list[tuple[float, NDArray[np.float64], NDArray[np.float64]]]:
+        """Pressed and apart, the damper pushing and clipped, along the slope's normal."""
+        states = []
+        damping = max(self.contact.damping, 1e-3)
+        for depth in (-1e-3, -0.0, 0.0, 1e-3):
+            for factor in (-2.0, 0.5, 2.0):
+                q, qd = np.zeros(size), np.zeros(size)
+                q[self.distraction] = depth * math.cos(self.slope)
+                q[self.anterior] = depth * math.sin(self.slope)
+                qd[self.distraction] = factor / (1.5 * damping) * math.cos(self.slope)
+                qd[self.anterior] = factor / (1.5 * damping) * math.sin(self.slope)
+                states.append((0.0, q, qd))
+        return states
+
+    def coordinates_read(self, size: int) -> tuple[int, ...]:
+        """The distraction d and the anterior translation a."""
+        return (self.distraction, self.anterior)
+
+    def kernel(self, size: int) -> Kernel:
+        """The law above on plain floats (see :mod:`kneelig.forces.base`)."""
+        k_c, n = self.contact.stiffness, self.contact.exponent
+        hunt_crossley = 1.5 * self.contact.damping
+        c, s_ = math.cos(self.slope), math.sin(self.slope)
+        i, j = self.distraction, self.anterior
+        apart = (0.0,) * (size + 2)
+        nan = math.nan
+
+        def plateau(t: float, s: Sequence[float]) -> tuple[float, ...]:
+            g = s[i] * c + s[j] * s_  # [m]
+            if g >= 0.0:
+                return apart
+            out = [0.0] * (size + 2)
+            if not g < 0.0:  # NaN
+                out[i] = out[j] = out[size + 1] = nan
+                return tuple(out)
+            rate = s[size + i] * c + s[size + j] * s_  # ġ = -δ̇ [m/s]
+            elastic = k_c * (-g) ** n
+            force = elastic * (1.0 - hunt_crossley * rate)
+            if force < 0.0:
+                force = 0.0
+            out[i], out[j] = force * c, force * s_
+            out[size + 1] = -(force - elastic) * rate
+            return tuple(out)
+
+        return plateau

@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _checks
 from .base import ArrayLaw, Kernel, require_size
+from .human_layout import SIZE
 
 Array = NDArray[np.float64]
 
@@ -84,7 +85,7 @@ class GroundContact(ArrayLaw):
 
     # -- the law, on arrays ----------------------------------------------------------------------
     def point_forces(self, q: ArrayLike, qd: ArrayLike) -> dict[str, Array]:
-        """Each point's position, velocity and force, for states of shape (7,) or (N, 7).
+        """Each point's position, velocity and force, for states of shape (8,) or (N, 8).
 
         Returns
         -------
@@ -116,7 +117,7 @@ class GroundContact(ArrayLaw):
         }
 
     def generalized_force(self, t: float, q: Array, qd: Array) -> Array:
-        """Q = (Σ F_t, Σ F_n, Σ (b F_t - a F_n), 0, 0, 0, 0) [N, N, N m, ...], (7,) or (N, 7)."""
+        """Q = (Σ F_t, Σ F_n, Σ (b F_t - a F_n), 0, ..., 0) [N, N, N m, ...], (8,) or (N, 8)."""
         points = self.point_forces(q, qd)
         force, offset = points["force"], points["offset"]
         moment = offset[..., 1] * force[..., 0] - offset[..., 0] * force[..., 1]
@@ -147,14 +148,15 @@ class GroundContact(ArrayLaw):
 
     def kernel(self, size: int) -> Kernel:
         """The law above on plain floats, for the integrator (see :mod:`kneelig.forces.base`)."""
-        require_size(self, size, 7, "human model")
+        require_size(self, size, SIZE, "human model")
+        rest = (0.0,) * (SIZE - 3)
         (hx, hz), (tx, tz) = self.heel, self.toe
         k, c, mu, v_s = self.stiffness, self.damping, self.friction, self.slip_velocity
         cos, sin, tanh = math.cos, math.sin, math.tanh
 
         def ground(t: float, s: Sequence[float]) -> tuple[float, ...]:
             y, phi = s[1], s[2]
-            vx, vy, rate = s[7], s[8], s[9]
+            vx, vy, rate = s[SIZE], s[SIZE + 1], s[SIZE + 2]
             co, si = cos(phi), sin(phi)
             q0 = q1 = q2 = p_diss = 0.0
             for rx, rz in ((hx, hz), (tx, tz)):
@@ -172,6 +174,6 @@ class GroundContact(ArrayLaw):
                 q1 += normal
                 q2 += b * tangential - a * normal
                 p_diss += (normal - elastic) * -py_dot - tangential * px_dot
-            return (q0, q1, q2, 0.0, 0.0, 0.0, 0.0, 0.0, p_diss)
+            return (q0, q1, q2, *rest, 0.0, p_diss)
 
         return ground

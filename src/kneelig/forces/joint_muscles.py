@@ -70,10 +70,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _checks
 from .base import ArrayLaw, Kernel, State, require_size
+from .human_layout import ANKLE, ANTERIOR, DISTRACTION, HIP, JOINTS, KNEE, PITCH, SIZE, X
+from .knee_tendons import tendon_forces, tendon_forces_float
 
 Array = NDArray[np.float64]
 
-JOINT_INDICES = (3, 5, 6)
+JOINT_INDICES = JOINTS
 """Where ankle, knee and hip sit in the human model's coordinates."""
 
 WINDOW_MARGIN = 3.0
@@ -151,13 +153,13 @@ class BodyGeometry:
 def _kinematics(body: BodyGeometry, q: Array, qd: Array) -> tuple[Array, Array, Array, Array]:
     """G (..., 3) [N m], the COM's X and Ẋ [m, m/s] and the support's middle X [m]."""
     m_f, m_s, m_t, m_h = body.masses
-    x, phi, d = q[..., 0], q[..., 2], q[..., 4]
-    theta1 = phi + q[..., 3]
-    theta2 = q[..., 5] - theta1
-    theta3 = q[..., 6] - theta2
-    w1 = qd[..., 2] + qd[..., 3]
-    w2 = qd[..., 5] - w1
-    w3 = qd[..., 6] - w2
+    x, phi, d, a = q[..., X], q[..., PITCH], q[..., DISTRACTION], q[..., ANTERIOR]
+    theta1 = phi + q[..., ANKLE]
+    theta2 = q[..., KNEE] - theta1
+    theta3 = q[..., HIP] - theta2
+    w1 = qd[..., PITCH] + qd[..., ANKLE]
+    w2 = qd[..., KNEE] - w1
+    w3 = qd[..., HIP] - w2
     s1, c1, s2, c2, s3, c3 = (np.sin(theta1), np.cos(theta1), np.sin(theta2), np.cos(theta2),
                               np.sin(theta3), np.cos(theta3))  # fmt: skip
     sp, cp = np.sin(phi), np.cos(phi)
@@ -165,21 +167,24 @@ def _kinematics(body: BodyGeometry, q: Array, qd: Array) -> tuple[Array, Array, 
     # X of each COM and of the knee (thigh side) and hip, from the ankle (points of the model)
     foot = fx * cp + fz * sp
     shank = body.shank_com * s1
-    knee = (body.shank_length + d) * s1
+    knee = (body.shank_length + d) * s1 - a * c1  # the femur's origin: d along, a across
     thigh = knee - body.thigh_com * s2
     hip = knee - body.thigh_length * s2
     trunk = hip + body.trunk_com * s3
     # their rates
-    foot_rate = (-fx * sp + fz * cp) * qd[..., 2]
+    foot_rate = (-fx * sp + fz * cp) * qd[..., PITCH]
     shank_rate = body.shank_com * c1 * w1
-    knee_rate = (body.shank_length + d) * c1 * w1 + qd[..., 4] * s1
+    knee_rate = (
+        (body.shank_length + d) * c1 * w1 + qd[..., DISTRACTION] * s1
+        - qd[..., ANTERIOR] * c1 + a * s1 * w1
+    )  # fmt: skip
     thigh_rate = knee_rate - body.thigh_com * c2 * w2
     hip_rate = knee_rate - body.thigh_length * c2 * w2
     trunk_rate = hip_rate + body.trunk_com * c3 * w3
     total = m_f + m_s + m_t + m_h
     com = x + (m_f * foot + m_s * shank + m_t * thigh + m_h * trunk) / total
     com_rate = (
-        qd[..., 0]
+        qd[..., X]
         + (m_f * foot_rate + m_s * shank_rate + m_t * thigh_rate + m_h * trunk_rate) / total
     )
     ankle = -g * (m_s * shank + m_t * thigh + m_h * trunk)
@@ -295,6 +300,10 @@ class JointMuscles(ArrayLaw):
         (module docstring); 0: no clamp.
     extensor_release
         :math:`\theta_e` [rad], > 0: below this flexion the clamp lets go (at 0 fully).
+    tendons
+        Whether the knee's moment also pulls the tibia along the patellar tendon or the
+        hamstrings (:mod:`kneelig.forces.knee_tendons`: forces on the anterior translation a
+        and the distraction d, their power part of the muscles').
     """
 
     strength: tuple[float, float, float]
@@ -311,6 +320,7 @@ class JointMuscles(ArrayLaw):
     balance: Balance | None = None
     extensor_clamp: float = 0.0
     extensor_release: float = math.radians(10.0)
+    tendons: bool = False
 
     def __post_init__(self) -> None:
         if self.standing_damping is None:
@@ -392,15 +402,25 @@ class JointMuscles(ArrayLaw):
         return np.asarray(strength * np.tanh(drive / strength))
 
     def generalized_force(self, t: float, q: Array, qd: Array) -> Array:
-        """Q with τ_ankle, τ_knee, τ_hip at indices 3, 5, 6; shape (7,) or (N, 7)."""
+        """Q: τ_ankle, τ_knee, τ_hip at the joints, the tendons' (Q_a, Q_d); shape of ``q``."""
+        q = np.asarray(q, dtype=float)
         force = np.zeros(np.shape(q))
-        force[..., JOINT_INDICES] = self.torques(t, q, qd)
+        torques = self.torques(t, q, qd)
+        force[..., JOINT_INDICES] = torques
+        if self.tendons:
+            q_a, q_d = tendon_forces(-torques[..., 1], q[..., KNEE])
+            force[..., ANTERIOR], force[..., DISTRACTION] = q_a, q_d
         return force
 
     def input_power(self, t: ArrayLike, q: ArrayLike, qd: ArrayLike) -> Array:
-        """Σ τ_j θ̇_j [W]: the muscles' power on the body."""
-        rates = np.asarray(qd, dtype=float)[..., JOINT_INDICES]
-        return np.asarray(np.sum(self.torques(t, q, qd) * rates, axis=-1))
+        """Σ τ_j θ̇_j + Q_a ȧ + Q_d ḋ [W]: the muscles' power on the body."""
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        torques = self.torques(t, q, qd)
+        power = np.sum(torques * qd[..., JOINT_INDICES], axis=-1)
+        if self.tendons:
+            q_a, q_d = tendon_forces(-torques[..., 1], q[..., KNEE])
+            power = power + q_a * qd[..., ANTERIOR] + q_d * qd[..., DISTRACTION]
+        return np.asarray(power)
 
     def check_states(self, size: int) -> list[State]:
         """States in every phase: landing, the window closing, recovery, standing."""
@@ -408,7 +428,8 @@ class JointMuscles(ArrayLaw):
         states: list[State] = []
         for t in (0.0, 0.03, 0.06, 0.15, 0.25, 0.5, 1.0, 2.0):
             q = rng.uniform(-0.6, 0.6, size)
-            q[4] *= 0.02  # the distraction [m]
+            q[DISTRACTION] *= 0.02  # the distraction [m]
+            q[ANTERIOR] *= 0.02  # the anterior translation [m]
             states.append((t, q, rng.uniform(-3.0, 3.0, size)))
         return states
 
@@ -420,7 +441,8 @@ class JointMuscles(ArrayLaw):
         last time it saw (the integrators evaluate several states at one time), so one kernel
         serves one thread at a time, as a model's Pinocchio data do.
         """
-        require_size(self, size, 7, "human model")
+        require_size(self, size, SIZE, "human model")
+        n = SIZE  # q̇_i is s[n + i]
         (t1, t2, t3), strength_ankle = self.strength, self.strength[0]
         squat = self.landing_posture if self.landing_posture is not None else self.touchdown
         (a0, k0, h0), (a1, k1, h1) = self.touchdown, squat
@@ -452,6 +474,7 @@ class JointMuscles(ArrayLaw):
             low0, high0 = -weight * balance.body.toe[0], -weight * balance.body.heel[0]
 
         clamp, release = self.extensor_clamp, self.extensor_release
+        tendons, pull = self.tendons, tendon_forces_float
         width_k, width_h = clamp * t2, clamp * t3
         sqrt = math.sqrt
         memo: list[float] = [math.nan]  # the time of the terms below
@@ -484,16 +507,16 @@ class JointMuscles(ArrayLaw):
             if t != memo[0]:  # the integrators evaluate several states at one time
                 terms, memo[0] = time_terms(t), t
             k_a, c_a, r_a, v_a, k_k, c_k, r_k, v_k, k_h, c_h, r_h, v_h, left = terms[:13]
-            u_a = -k_a * (s[3] - r_a) - c_a * (s[10] - v_a)
-            u_k = -k_k * (s[5] - r_k) - c_k * (s[12] - v_k)
-            u_h = -k_h * (s[6] - r_h) - c_h * (s[13] - v_h)
+            u_a = -k_a * (s[ANKLE] - r_a) - c_a * (s[n + ANKLE] - v_a)
+            u_k = -k_k * (s[KNEE] - r_k) - c_k * (s[n + KNEE] - v_k)
+            u_h = -k_h * (s[HIP] - r_h) - c_h * (s[n + HIP] - v_h)
             if geometry is not None:
-                phi, d = s[2], s[4]
-                th1 = phi + s[3]
-                th2 = s[5] - th1
-                th3 = s[6] - th2
-                s1, s2, s3 = sin(th1), sin(th2), sin(th3)
-                knee = (length_s + d) * s1  # X of the points from the ankle [m]
+                phi, d, a = s[PITCH], s[DISTRACTION], s[ANTERIOR]
+                th1 = phi + s[ANKLE]
+                th2 = s[KNEE] - th1
+                th3 = s[HIP] - th2
+                s1, s2, s3, c1 = sin(th1), sin(th2), sin(th3), cos(th1)
+                knee = (length_s + d) * s1 - a * c1  # X of the points from the ankle [m]
                 thigh = knee - com_t * s2
                 hip = knee - length_t * s2
                 trunk = hip + com_h * s3
@@ -502,34 +525,41 @@ class JointMuscles(ArrayLaw):
                 u_k += g * (gm_t * (thigh - knee) + gm_h * (trunk - knee))
                 u_h -= g * gm_h * (trunk - hip)
             if clamp > 0.0:
-                held_k = left * _ramp(s[5] / release)[0]
-                held_h = left * _ramp(s[6] / release)[0]
+                held_k = left * _ramp(s[KNEE] / release)[0]
+                held_h = left * _ramp(s[HIP] / release)[0]
                 u_k -= held_k * 0.5 * (u_k + sqrt(u_k * u_k + width_k * width_k))
                 u_h -= held_h * 0.5 * (u_h + sqrt(u_h * u_h + width_h * width_h))
             if balance is not None:
                 blend, half = terms[13], terms[14]
-                c1, c2, c3, sp, cp = cos(th1), cos(th2), cos(th3), sin(phi), cos(phi)
-                w1 = s[9] + s[10]
-                w2 = s[12] - w1
-                w3 = s[13] - w2
+                c2, c3, sp, cp = cos(th2), cos(th3), sin(phi), cos(phi)
+                w1 = s[n + PITCH] + s[n + ANKLE]
+                w2 = s[n + KNEE] - w1
+                w3 = s[n + HIP] - w2
                 com = m_f * (fx * cp + fz * sp) + m_s * com_s * s1 + m_t * thigh + m_h * trunk
-                knee_rate = (length_s + d) * c1 * w1 + s[11] * s1
+                knee_rate = (
+                    (length_s + d) * c1 * w1 + s[n + DISTRACTION] * s1
+                    - s[n + ANTERIOR] * c1 + a * s1 * w1
+                )  # fmt: skip
                 hip_rate = knee_rate - length_t * c2 * w2
                 rate = (
-                    m_f * (-fx * sp + fz * cp) * s[9]
+                    m_f * (-fx * sp + fz * cp) * s[n + PITCH]
                     + m_s * com_s * c1 * w1
                     + m_t * (knee_rate - com_t * c2 * w2)
                     + m_h * (hip_rate + com_h * c3 * w3)
                 )
                 offset = com / total - (mx * cp + mz * sp)
-                speed = s[7] + rate / total
+                speed = s[n + X] + rate / total
                 u_a -= blend * (k_x * offset + d_x * speed)
                 middle = 0.5 * (high0 + low0)
                 u_a = middle + half * tanh((u_a - middle) / half)
             ankle = t1 * tanh(u_a / t1)
             knee_torque = t2 * tanh(u_k / t2)
             hip_torque = t3 * tanh(u_h / t3)
-            power = ankle * s[10] + knee_torque * s[12] + hip_torque * s[13]
-            return (0.0, 0.0, 0.0, ankle, 0.0, knee_torque, hip_torque, power, 0.0)
+            power = ankle * s[n + ANKLE] + knee_torque * s[n + KNEE] + hip_torque * s[n + HIP]
+            if tendons:
+                q_a, q_d = pull(-knee_torque, s[KNEE])
+                power += q_a * s[n + ANTERIOR] + q_d * s[n + DISTRACTION]
+                return (0.0, 0.0, 0.0, ankle, q_d, q_a, knee_torque, hip_torque, power, 0.0)
+            return (0.0, 0.0, 0.0, ankle, 0.0, 0.0, knee_torque, hip_torque, power, 0.0)
 
         return joint_muscles

@@ -115,12 +115,44 @@ def stick_figures(result: SimulationResult, times: Sequence[float] = (0.0, 0.5, 
     return fig
 
 
+def knee_ligaments(result: SimulationResult) -> Figure:
+    """One knee's ACL, PCL, MCL and LCL against time [s], and the tibia's anterior translation.
+
+    Each ligament's most strained bundle's strain [%] and its bundles' summed force [N], and the
+    anterior tibial translation since touchdown [mm].
+    """
+    states = result.knee_ligaments
+    strains = states.bundles.by_group(states.strains, "max")
+    forces = states.bundles.by_group(states.forces, "sum")
+    fig = Figure(figsize=(8, 6.5), layout="constrained")
+    ax_strain, ax_force, ax_slide = fig.subplots(3, 1, sharex=True)
+    for index, group in enumerate(("ACL", "PCL", "MCL", "LCL")):
+        if group in strains:
+            ax_strain.plot(result.t, 100 * strains[group], color=f"C{index}", label=group)
+            ax_force.plot(result.t, forces[group], color=f"C{index}", label=group)
+    ax_strain.axhline(0.0, color="0.6", lw=0.8)
+    ax_strain.set_ylabel("strain [%] (most strained bundle)")
+    ax_strain.legend(loc="upper right", ncol=4)
+    ax_force.set_ylabel("force [N] (one knee)")
+    ax_slide.plot(result.t, 1e3 * result.anterior_tibial_translation, color="C4")
+    ax_slide.axhline(0.0, color="0.6", lw=0.8)
+    ax_slide.set_ylabel("anterior tibial\ntranslation [mm]")
+    ax_slide.set_xlabel("time [s]")
+    for ax in (ax_strain, ax_force, ax_slide):
+        ax.grid(True, alpha=0.3)
+    fig.suptitle("Knee ligaments (one knee)")
+    return fig
+
+
 def ligament(result: SimulationResult) -> Figure:
     """Ligament strain [%] and force [kN] against time [s], with the toe-region limit 2 e_l.
 
-    Of the ligament that was integrated (:attr:`SimulationResult.ligament`).
+    Of the ligament that was integrated (:attr:`SimulationResult.ligament`); for the human
+    model, whose knee has no equivalent ligament, its four ligaments (:func:`knee_ligaments`).
     """
     lig = result.ligament
+    if lig is None:
+        return knee_ligaments(result)
     fig = Figure(figsize=(8, 5), layout="constrained")
     ax_strain, ax_force = fig.subplots(2, 1, sharex=True)
     mark_implausible(ax_strain, result, ("ligament strain",))

@@ -293,7 +293,7 @@ class LandingViewer:
         grf = result.ground_reaction()
         lengths = grf_arrow_length(grf, result.body_weight, grf_scale)
         pressure = np.nan_to_num(result.center_of_pressure)  # the arrow's tip on the floor [m]
-        steps = strain_bin(result.ligament_strain, result.ligament.strain_level)
+        steps = strain_bin(*_collar_strain(result))
         for i in frames:
             with animation.at_frame(self.meshcat, float(result.t[i] * slowdown)) as frame:
                 self._frame_body(frame, result.q[i])
@@ -380,3 +380,22 @@ def write_html(
     with LandingViewer(result.model) as viewer:
         viewer.play(result, slowdown=slowdown, repetitions=repetitions)
         return viewer.write_html(path)
+
+
+ACL_COLLAR_LEVEL = 0.03
+"""e_l [1] of the human model's collar: half the ACL bundles' transition strain (0.06), so the
+collar is red where the ACL leaves its toe region."""
+
+
+def _collar_strain(result: SimulationResult) -> tuple[Array, float]:
+    """The strain the ligament collar shows and its e_l: the equivalent ligament's, or the ACL's.
+
+    The human model has no equivalent ligament; its collar shows the more strained ACL bundle.
+    """
+    if result.ligament is not None:
+        return result.ligament_strain, result.ligament.strain_level
+    states = result.knee_ligaments
+    acl = states.bundles.by_group(states.strains, "max").get("ACL")
+    if acl is None:  # an ACL-deficient knee: the collar stays slack
+        return np.zeros(result.t.size), ACL_COLLAR_LEVEL
+    return np.asarray(acl), ACL_COLLAR_LEVEL

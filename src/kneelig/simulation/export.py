@@ -31,7 +31,7 @@ coordinates (see below)            rad, m the model's coordinates q
 
 The coordinates are named by the model (:data:`COORDINATE_COLUMNS`, keyed by the model's class):
 the paper's ``theta1_rad, theta2_rad, theta3_rad, x_m``; the human model's ``x_m, y_m,
-foot_angle_rad, ankle_rad, distraction_m, knee_rad, hip_rad``.
+foot_angle_rad, ankle_rad, distraction_m, anterior_m, knee_rad, hip_rad``.
 
 Saved results
 -------------
@@ -110,6 +110,7 @@ COORDINATE_COLUMNS: dict[str, tuple[tuple[str, str], ...]] = {
         ("foot_angle", "rad"),
         ("ankle", "rad"),
         ("distraction", "m"),
+        ("anterior", "m"),
         ("knee", "rad"),
         ("hip", "rad"),
     ),

@@ -35,6 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _checks
 from ..dynamics.human_model import HumanLandingModel
 from ..errors import ParameterError
+from ..forces.ground import GroundContact
+from ..forces.human_layout import ANKLE, ANTERIOR, DISTRACTION, HIP, KNEE, PITCH, SIZE, Y
 from ..forces.joint_muscles import JointMuscles
 
 Array = NDArray[np.float64]
@@ -60,6 +62,9 @@ HUMAN_LANDING_DURATION = 2.0
 CLEARANCE = 1.0e-3
 """Height [m] of the lowest contact point above the floor at t = 0."""
 
+REST_TOLERANCE = 1e-6
+"""The largest force [N] left on d and a in the knee's rest (:func:`knee_at_rest`)."""
+
 MAX_DROP_HEIGHT = 2.0
 """The highest drop height [m] the human model accepts (its data reach 1.03 m)."""
 
@@ -73,14 +78,45 @@ def joint_angles_of(posture: ArrayLike, foot_angle: float) -> Array:
     return np.array([theta1 - foot_angle, theta1 + theta2, theta2 + theta3])
 
 
+def knee_at_rest(model: HumanLandingModel, q: ArrayLike) -> tuple[float, float]:
+    """(d, a) [m] where the knee's passive elements balance at the flexion of ``q``.
+
+    The bundles and the plateau's contact (every element but the ground and the joint
+    muscles) at rest: their generalized forces on d and a vanish (``scipy.optimize.root``,
+    from d = a = 0). The knee of an unloaded leg in the air.
+    """
+    from scipy.optimize import root
+
+    state = np.array(q, dtype=float)
+    passive = [e for e in model.force_elements if not isinstance(e, JointMuscles | GroundContact)]
+    still = np.zeros_like(state)
+
+    def residual(x: Array) -> Array:
+        state[DISTRACTION], state[ANTERIOR] = x
+        force = np.zeros_like(state)
+        for element in passive:
+            force += element.generalized_force(0.0, state, still)
+        return np.array([force[DISTRACTION], force[ANTERIOR]]) if passive else x
+
+    solution = root(residual, np.zeros(2), method="hybr", options={"xtol": 1e-12})
+    if not np.max(np.abs(residual(solution.x))) < REST_TOLERANCE:  # pragma: no cover
+        raise ParameterError("posture", f"the knee finds no rest at it: {solution.message}")
+    d, a = solution.x.tolist()
+    return d, a
+
+
 def touchdown_state(
     model: HumanLandingModel,
     drop_height: float,
     posture: ArrayLike = TOUCHDOWN,
     foot_angle: float = TOUCHDOWN_FOOT,
-    distraction: float = 0.0,
+    distraction: float | None = None,
 ) -> tuple[Array, Array]:
     """(q0, qd0) of the human model: just above the floor, falling at √(2 g H).
+
+    The knee's distraction and anterior translation start where its bundles and plateau
+    balance (:func:`knee_at_rest`), or at ``distraction`` [m] if one is given (the anterior
+    translation then still at rest).
 
     Raises
     ------
@@ -99,12 +135,15 @@ def touchdown_state(
     phi = _checks.finite("foot_angle", foot_angle)
     if not abs(phi) < math.pi / 2:
         raise ParameterError("foot_angle", f"must lie in (-π/2, π/2) rad, got {phi}")
-    x0 = _checks.finite("distraction", distraction)
     joints = joint_angles_of(angles, phi)
-    q = np.array([0.0, 0.0, phi, joints[0], x0, joints[1], joints[2]])
+    q = np.zeros(SIZE)
+    q[PITCH], q[ANKLE], q[KNEE], q[HIP] = phi, joints[0], joints[1], joints[2]
+    q[DISTRACTION], q[ANTERIOR] = knee_at_rest(model, q)
+    if distraction is not None:
+        q[DISTRACTION] = _checks.finite("distraction", distraction)
     points = model.points(q)
     feet = min(points["heel"][1], points["toe"][1])
-    q[1] = CLEARANCE - feet
+    q[Y] = CLEARANCE - feet
     lowest = {name: float(model.points(q)[name][1]) for name in points}
     below = {name: y for name, y in lowest.items() if y < CLEARANCE - 1e-12}
     if below:
@@ -114,8 +153,8 @@ def touchdown_state(
             f"(segment angles {np.round(np.rad2deg(angles), 1).tolist()}°, "
             f"foot {math.degrees(phi):.1f}°)",
         )
-    qd = np.zeros(7)
-    qd[1] = -math.sqrt(2.0 * model.parameters.gravity * height)  # [m/s]
+    qd = np.zeros(SIZE)
+    qd[Y] = -math.sqrt(2.0 * model.parameters.gravity * height)  # [m/s]
     return q, qd
 
 

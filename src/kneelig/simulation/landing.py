@@ -113,7 +113,7 @@ def simulate_landing(
     foot_angle: float = TOUCHDOWN_FOOT,
     knee: str = "free",
     initial_velocity: str = "impulse",
-    distraction: float = 0.0,
+    distraction: float | None = None,
     t_end: float | None = None,
     **simulate_options: Any,
 ) -> SimulationResult:
@@ -139,7 +139,9 @@ def simulate_landing(
         ``"impulse"`` (the impact map) or ``"paper"`` (the paper's method); the paper's model
         only.
     distraction
-        Knee distraction x at the impact [m] (default 0: the ligament at its rest length).
+        Knee distraction x at the impact [m]: default 0 for the paper's model (the ligament at
+        its rest length), for the human model the knee at rest
+        (:func:`~kneelig.simulation.human_landing.knee_at_rest`).
     t_end
         Duration [s]; default :func:`landing_duration` (1 s for the paper's model, 2 s for
         the human model, which stands up again about 1.1-1.6 s after touchdown).
@@ -168,7 +170,7 @@ def simulate_landing(
         model = LandingModel(model)
     check_impact_options(knee, initial_velocity, method_name="initial_velocity")
     angles = check_posture(PAPER_POSTURE if posture is None else posture)
-    x0 = _checks.finite("distraction", distraction)
+    x0 = _checks.finite("distraction", 0.0 if distraction is None else distraction)
     q0 = np.array([*angles, x0])
     check_above_floor(model, q0)
     impact = post_impact_velocity(model, q0, drop_height, knee=knee, method=initial_velocity)

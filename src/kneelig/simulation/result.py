@@ -250,13 +250,19 @@ class SimulationResult:
         return self.q[:, self.model.distraction_index]
 
     @property
-    def ligament(self) -> Ligament:
-        """The ligament that was integrated (the model's; the parameters' if it has none)."""
+    def ligament(self) -> Ligament | None:
+        """The equivalent ligament that was integrated (the model's, else the parameters').
+
+        None for the human model, whose knee holds the four ligaments' bundles instead
+        (:attr:`knee_ligaments`).
+        """
         return self.model.ligament or self.model.parameters.ligament
 
     @cached_property
     def ligament_strain(self) -> Array:
-        """Strain x / L0 of the integrated ligament [1], shape (N,)."""
+        """Strain x / L0 of the equivalent ligament [1], shape (N,); NaN without one."""
+        if self.ligament is None:
+            return _read_only(np.full(self.t.size, math.nan))
         return _read_only(self.ligament.strain(self.distraction))
 
     @cached_property
@@ -271,7 +277,10 @@ class SimulationResult:
     def knee_ligaments(self) -> KneeLigamentStates:
         """One knee's bundles along the trajectory (:class:`KneeLigamentStates`).
 
-        The human model: the tibia's quasi-static balance under the landing's knee loads
+        The human model: its knee's pose (flexion, anterior translation a, distraction d)
+        along the trajectory, the bundles its :class:`~kneelig.dynamics.knee.BundleKnee`
+        integrated (forces with their dampers, one knee); with no such element, the tibia's
+        quasi-static balance under the landing's knee loads
         (:mod:`kneelig.dynamics.knee_loading`). The paper's model: the geometric map of its
         knee flexion and equivalent-ligament x (:func:`kneelig.ligament_strains`), with no
         anterior translation.
@@ -295,11 +304,26 @@ class SimulationResult:
     def _knee_states(self, window: slice) -> KneeLigamentStates:
         """:attr:`knee_ligaments` of the samples in ``window``, translation since its first."""
         from ..dynamics.human_model import HumanLandingModel
-        from ..dynamics.knee import bundle_lengths, subject_bundles
+        from ..dynamics.knee import (
+            BundleKnee,
+            bundle_lengths,
+            bundle_lengths_and_speeds,
+            subject_bundles,
+        )
         from ..dynamics.knee_loading import knee_loading
+        from ..forces.human_layout import ANTERIOR, DISTRACTION, KNEE
 
         knee = subject_bundles(self.model.parameters)
-        if isinstance(self.model, HumanLandingModel):
+        acting = [e for e in self.model.force_elements if isinstance(e, BundleKnee)]
+        if acting:
+            knee = acting[0].bundles
+            q, qd = self.q[window], self.qd[window]
+            pose = np.stack([q[:, KNEE], q[:, ANTERIOR], q[:, DISTRACTION]], axis=-1)
+            rates = np.stack([qd[:, KNEE], qd[:, ANTERIOR], qd[:, DISTRACTION]], axis=-1)
+            lengths, speeds = bundle_lengths_and_speeds(knee, pose, rates)
+            strains, forces = knee.strain(lengths), knee.force(lengths, speeds)
+            anterior = q[:, ANTERIOR] - q[0, ANTERIOR] if len(q) else q[:, ANTERIOR]
+        elif isinstance(self.model, HumanLandingModel):
             loading = knee_loading(
                 self.model,
                 self.t[window],
@@ -425,11 +449,11 @@ class SimulationResult:
             + ", ".join(f"{a:+.3f}°" for a in final)
             + f"  -> posture {'recovered' if o.recovered else 'NOT recovered'} "
             f"({math.degrees(self.model.recovery_tolerance):.0f}° tolerance)",
-            f"peak ligament strain {100 * o.peak_ligament_strain:.2f} % at t = "
-            f"{o.time_of_peak_strain:.4f} s; peak ligament force {o.peak_ligament_force:.1f} N",
+            *self._ligament_lines(o),
             *self._acl_line(o),
-            f"ligament distraction x: min {1e3 * o.min_x:+.2f} mm, "
-            f"final {1e3 * o.final_x:+.2f} mm (negative: femur and tibia overlap)",
+            f"{'knee' if self.ligament is None else 'ligament'} distraction x: min "
+            f"{1e3 * o.min_x:+.2f} mm, final {1e3 * o.final_x:+.2f} mm (negative: femur and "
+            "tibia overlap)",
             f"peak knee flexion {np.rad2deg(o.peak_knee_flexion):.1f}°",
             f"peak vertical ground reaction {o.peak_grf_bw:.2f} BW "
             f"(min {o.min_grf_bw:.2f} BW; 1 BW = {body_weight:.1f} N)",
@@ -443,6 +467,15 @@ class SimulationResult:
         lines += [f"  - {flag}" for flag in found]
         return "\n".join(lines)
 
+    def _ligament_lines(self, o: Outcome) -> list[str]:
+        """The equivalent ligament's line of :meth:`summary` (none for the human model)."""
+        if self.ligament is None:
+            return []
+        return [
+            f"peak ligament strain {100 * o.peak_ligament_strain:.2f} % at t = "
+            f"{o.time_of_peak_strain:.4f} s; peak ligament force {o.peak_ligament_force:.1f} N"
+        ]
+
     def _acl_line(self, o: Outcome) -> list[str]:
         """The human model's ACL line of :meth:`summary` (the paper's tibia cannot slide)."""
         from ..dynamics.human_model import HumanLandingModel
@@ -452,7 +485,8 @@ class SimulationResult:
         return [
             f"peak ACL strain {100 * o.peak_acl_strain:.1f} % at {o.time_of_peak_acl_strain:.4f} s"
             f" after touchdown (one knee, to the lowest COM); peak ACL force "
-            f"{o.peak_acl_force:.0f} N"
+            f"{o.peak_acl_force:.0f} N; peak anterior tibial translation "
+            f"{1e3 * o.peak_anterior_tibial_translation:.1f} mm"
         ]
 
     @cached_property

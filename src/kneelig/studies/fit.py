@@ -36,6 +36,7 @@ from ..dynamics.chain import ChainModel
 from ..dynamics.human_model import HumanLandingModel
 from ..dynamics.model import LandingModel
 from ..errors import IntegrationError, ParameterError
+from ..forces.human_layout import SIZE as HUMAN_SIZE
 from ..forces.muscles import Muscles
 from ..simulation.human_landing import landing_model
 from ..simulation.integrator import simulate
@@ -108,6 +109,7 @@ def _with(base: Base, values: Array, fit_ligament_damping: bool) -> Base:
             base, muscles=Muscles(stiffness=values[:3], damping=values[3:6])
         )
     if fit_ligament_damping:
+        assert base.ligament is not None  # fit() checks it
         ligament = dataclasses.replace(base.ligament, damping=float(values[6]))
         parameters = dataclasses.replace(parameters, ligament=ligament)
     return parameters
@@ -135,7 +137,7 @@ def fit(
         Observed segment angles θ1, θ2, θ3 [rad] at ``t``, shape (N, 3); or (N, 4) with the
         knee distraction x [m] as the fourth column.
     q0, qd0
-        The known initial state in the model's coordinates (4 each for the paper's model, 7
+        The known initial state in the model's coordinates (4 each for the paper's model, 8
         for the human model).
     parameters
         Everything else that is known (segments, ligament, torques, gravity, contact). With
@@ -172,11 +174,17 @@ def fit(
             raise ParameterError(
                 name, f"must be a kneelig.{kind.__name__}, got {type(value).__name__}"
             )
-    size = 7 if kind is HumanParameters else 4
+    size = HUMAN_SIZE if kind is HumanParameters else 4
     q0, qd0 = _checks.state("q0", q0, size), _checks.state("qd0", qd0, size)
     start = initial if initial is not None else parameters
     x0 = np.concatenate(_muscles(start))
     if fit_ligament_damping:
+        if start.ligament is None or parameters.ligament is None:
+            raise ParameterError(
+                "fit_ligament_damping",
+                "needs an equivalent ligament; the human model's knee holds the four ligaments' "
+                "bundles instead",
+            )
         x0 = np.append(x0, start.ligament.damping)
     if np.any(x0 <= 0):
         raise ParameterError("initial", "the starting values must all be > 0 to fit their logs")

@@ -82,8 +82,7 @@ QUANTITIES: dict[str, tuple[str, float]] = {
 }
 """Published quantity (prefix of the table's ``quantity``) -> (outcome field, factor to the
 table's unit). The ACL's strain, force and the tibia's translation are one knee's, from the
-tibia's quasi-static balance under the landing's knee loads
-(:mod:`kneelig.dynamics.knee_loading`)."""
+knee's pose in the landing (:attr:`~kneelig.simulation.result.SimulationResult.knee_ligaments`)."""
 
 
 class PublishedValue:
@@ -182,7 +181,12 @@ RECOVERY_DURATION = 2.0
 """How long [s] :func:`calibrate` lets a candidate's landings run to see them stand again."""
 
 
-def stands_up(parameters: HumanParameters, heights: Sequence[float] = HEIGHTS) -> bool:
+STANDING_HEIGHTS = (0.2, 0.3, 0.45, 0.6, 0.8)
+"""The drop heights [m] at which a calibration candidate must land and stand up again: the
+validation's and one on either side."""
+
+
+def stands_up(parameters: HumanParameters, heights: Sequence[float] = STANDING_HEIGHTS) -> bool:
     """Whether the human model lands within the physiological bounds and stands up again.
 
     At every height [m], in the default posture, within :data:`RECOVERY_DURATION` s.
@@ -204,8 +208,8 @@ def calibrate(
 
     A grid search (the landings' work is not smooth in these two: a small change can move a
     re-contact of the heel), least squares on the relative residuals, among the candidates
-    whose landings at :data:`HEIGHTS` stay within the physiological bounds and stand up again
-    (:func:`stands_up`; 34 of the default grid's 42 do).
+    whose landings at :data:`STANDING_HEIGHTS` stay within the physiological bounds and stand up
+    again (:func:`stands_up`).
 
     Returns
     -------

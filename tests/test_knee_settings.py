@@ -36,10 +36,11 @@ def test_an_acl_deficient_landing_has_no_acl_and_a_looser_knee(intact) -> None:
     assert not any(c.startswith("ACL") for c in cut.ligament_strains().columns)
     outcome = cut.outcome()
     assert np.isnan(outcome.peak_acl_strain) and np.isnan(outcome.peak_acl_force)
-    # the secondary restraints take over: more translation
-    assert outcome.peak_anterior_tibial_translation > 1.3 * (
+    # the secondary restraints take over: more translation, more MCL force
+    assert outcome.peak_anterior_tibial_translation > 1.1 * (
         whole.outcome().peak_anterior_tibial_translation
     )
+    assert outcome.peak_mcl_force > 2.0 * whole.outcome().peak_mcl_force
     # a cut ACL is an ACL without stiffness, but for its dampers (0.003 N s a unit strain)
     slack = dataclasses.replace(intact, knee=KneeLigaments(stiffness_scale={"ACL": 0}))
     np.testing.assert_allclose(

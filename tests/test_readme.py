@@ -156,9 +156,10 @@ def test_readme_human_injury_map_numbers() -> None:
     table = frame.pivot(index="knee_flexion", columns="trunk_angle", values="peak_acl_strain")
     rho = [spearmanr(table.index, table[trunk_angle])[0] for trunk_angle in table.columns]
     low, high = min(rho[:3]), max(rho[:3])  # trunk angles 10-30°
-    assert f"Spearman ρ from +{low:.2f} to +{high:.0f}" in text and high == 1.0
+    assert f"Spearman ρ from +{low:.2f} to +{high:.2f}" in text and low > 0.5
     assert f"(ρ = {rho[3]:.2f})".replace("-", "−") in text  # at 40°
-    assert all(round(np.rad2deg(table[c].idxmax())) == 35 for c in table.columns[:3])
+    peaks = [round(np.rad2deg(table[c].idxmax())) for c in table.columns[:3]]
+    assert f"highest at {min(peaks)}–{max(peaks)}°" in text
 
 
 def test_readme_custom_element_output_matches_the_example() -> None:

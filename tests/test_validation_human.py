@@ -41,8 +41,8 @@ def test_one_row_is_within_its_range_and_the_readme_says_so(rows) -> None:
     assert "one of the 13 published ranges holds the model's value" in text
     calibrated = [r for r in rows if r.calibrated]
     assert len(calibrated) == 4 and all(abs(r.relative_difference) < 0.25 for r in calibrated)
-    assert "within 20 % of Zhang (2000)" in text
-    assert max(abs(r.relative_difference) for r in calibrated) == pytest.approx(0.20, abs=0.005)
+    assert "within 21 % of Zhang (2000)" in text
+    assert max(abs(r.relative_difference) for r in calibrated) == pytest.approx(0.21, abs=0.005)
 
 
 def test_the_reported_misses_are_misses(rows) -> None:
@@ -75,7 +75,7 @@ def test_readme_shows_what_validate_prints(tmp_path, capsys) -> None:
 
 def test_the_landings_tibial_translation_and_acl_strain_are_reported_misses(rows) -> None:
     translation = [r for r in rows if r.quantity.startswith("peak anterior tibial translation")]
-    assert len(translation) == 2 and all(r.model > r.high for r in translation)  # not fitted
+    assert len(translation) == 2 and all(r.model < r.low for r in translation)  # not fitted
     acl = [r for r in rows if r.quantity.startswith("peak ACL strain") and r.within is not None]
     missed = [r for r in acl if r.source != "Taylor2011"]  # Taylor's wide range holds it
     assert missed and all(r.model > r.high for r in missed)  # reported in the README
@@ -84,10 +84,10 @@ def test_the_landings_tibial_translation_and_acl_strain_are_reported_misses(rows
 def test_the_readme_states_the_ligaments_misses(rows) -> None:
     text = " ".join(README.read_text().split())
     translation = next(r for r in rows if r.quantity.startswith("peak anterior tibial"))
-    assert f"**The anterior tibial translation is a miss**: {translation.model:.1f} mm" in text
+    assert f"**So is the anterior tibial translation**: {translation.model:.1f} mm" in text
     acl = validation.landing_outcome(kneelig.HumanParameters.physiological(), 0.45)
-    assert f"({acl.peak_acl_force:.0f} N at 0.45 m against 418 and 478 N)" in text
-    assert f"its strain, {100 * acl.peak_acl_strain:.1f} %," in text
+    assert f"{acl.peak_acl_force:.0f} N at 0.45 m against Ueno et al. (2021)'s 418 and 478" in text
+    assert f"Its strain, {100 * acl.peak_acl_strain:.1f} % at 0.45 m," in text
     assert f"its peak comes {1e3 * acl.time_of_peak_acl_strain:.0f} ms after touchdown" in text
     ueno = [r for r in rows if r.quantity == "peak ACL force (simulation)"]
-    assert max(abs(r.relative_difference) for r in ueno) < 0.215  # "within 21 %"
+    assert all(r.model > r.high for r in ueno)  # "a miss", above

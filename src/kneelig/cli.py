@@ -463,8 +463,10 @@ def _sweep(args: argparse.Namespace) -> int:
             table.append(column + DEGREES_SUFFIX)
     shown["peak_ligament_strain_pct"] = np.round(100.0 * shown["peak_ligament_strain"], 4)
     shown["peak_acl_strain_pct"] = np.round(100.0 * shown["peak_acl_strain"], 4)
-    worst = shown.sort_values("peak_ligament_strain", ascending=False).head(5)
-    print("highest peak ligament strain (angles in rad, and in deg in the *_deg columns):")
+    human = shown["peak_ligament_strain"].isna().all()  # no equivalent ligament: the ACL's
+    ranked, what = ("peak_acl_strain", "ACL") if human else ("peak_ligament_strain", "ligament")
+    worst = shown.sort_values(ranked, ascending=False).head(5)
+    print(f"highest peak {what} strain (angles in rad, and in deg in the *_deg columns):")
     columns = [
         *table,
         "peak_ligament_strain_pct",

@@ -818,9 +818,9 @@ def read_motion(
     -------
     t : ndarray, shape (N,)
         Times [s], increasing.
-    q : ndarray, shape (N, 4) or (N, 7)
+    q : ndarray, shape (N, 4) or (N, 8)
         The paper's coordinates (θ1, θ2, θ3 [rad], x [m]), q = T⁻¹ q_pin; or the human model's
-        (x, y [m], φ, θa [rad], d [m], θk, θh [rad]). The rotations are converted from degrees
+        (x, y [m], φ, θa [rad], d, a [m], θk, θh [rad]). The rotations are converted from degrees
         when the header says ``inDegrees=yes``.
 
     Raises

@@ -98,7 +98,6 @@ TIBIAL_SLOPE = math.radians(5.7)
 """α [rad]: the tibial plateau's posterior slope (MRI, medial 5.66° and lateral 5.69°: Mas Matas
 et al. 2021, Open J. Orthop. 11:233-248, n = 416)."""
 
-"""Index of the knee distraction in the human model's coordinates."""
 
 STRENGTH_COEFFICIENTS = (0.095, 0.163, 0.161)
 """Anderson et al. (2007) c1 of ankle plantarflexors, knee and hip extensors, young men:

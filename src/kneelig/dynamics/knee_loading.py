@@ -180,7 +180,7 @@ def knee_joint_force(
     r"""The force across the knee on the tibia (both legs) [N]: (N, 2), world X anterior, Y up.
 
     Minus the force the shank exerts on the thigh-and-trunk subtree through the knee's joints,
-    Pinocchio's RNEA joint force (``data.f``) of the distraction joint at (q, q̇, q̈) (N, 7),
+    Pinocchio's RNEA joint force (``data.f``) of the distraction joint at (q, q̇, q̈) (N, 8),
     turned into the world frame. By Newton's law on that subtree it equals
     :math:`-m_{up}(\ddot c_{up} - g)` (the tests hold it so).
     """

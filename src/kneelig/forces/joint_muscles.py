@@ -370,7 +370,7 @@ class JointMuscles(ArrayLaw):
         return target, target_rate, k_l + (k_s - k_l) * s_r, c_l + (c_s - c_l) * s_r
 
     def torques(self, t: ArrayLike, q: ArrayLike, qd: ArrayLike) -> Array:
-        """τ_j [N m] at ankle, knee, hip for states (7,) or (N, 7): shape (..., 3)."""
+        """τ_j [N m] at ankle, knee, hip for states (8,) or (N, 8): shape (..., 3)."""
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         time = np.broadcast_to(np.asarray(t, dtype=float), q.shape[:-1])
         angles, rates = q[..., JOINT_INDICES], qd[..., JOINT_INDICES]

@@ -57,7 +57,7 @@ TOUCHDOWN = (0.0, TOUCHDOWN_KNEE, TOUCHDOWN_HIP - TOUCHDOWN_KNEE)
 
 HUMAN_LANDING_DURATION = 2.0
 """The human model's default landing duration [s]: its joint muscles stand it up again about
-1.1-1.6 s after touchdown (:mod:`kneelig.forces.joint_muscles`)."""
+1.1-1.9 s after touchdown (:mod:`kneelig.forces.joint_muscles`)."""
 
 CLEARANCE = 1.0e-3
 """Height [m] of the lowest contact point above the floor at t = 0."""
@@ -78,31 +78,51 @@ def joint_angles_of(posture: ArrayLike, foot_angle: float) -> Array:
     return np.array([theta1 - foot_angle, theta1 + theta2, theta2 + theta3])
 
 
-def knee_at_rest(model: HumanLandingModel, q: ArrayLike) -> tuple[float, float]:
-    """(d, a) [m] where the knee's passive elements balance at the flexion of ``q``.
+def knee_at_rest(
+    model: HumanLandingModel, q: ArrayLike, distraction: float | None = None
+) -> tuple[float, float]:
+    """(d, a) [m] where the knee's forces balance at t = 0 in the posture of ``q``, at rest.
 
-    The bundles and the plateau's contact (every element but the ground and the joint
-    muscles) at rest: their generalized forces on d and a vanish (``scipy.optimize.root``,
-    from d = a = 0). The knee of an unloaded leg in the air.
+    Every element but the ground (the feet are above it): the bundles, the plateau's contact,
+    and the joint muscles at touchdown, whose knee moment already pulls the tibia along the
+    patellar tendon (or the hamstrings) before contact. Their generalized forces on d and a
+    vanish (``scipy.optimize.root`` from d = a = 0); with ``distraction`` given, d is held
+    there and a alone balances. The knee of the falling leg just before touchdown.
     """
     from scipy.optimize import root
 
     state = np.array(q, dtype=float)
-    passive = [e for e in model.force_elements if not isinstance(e, JointMuscles | GroundContact)]
+    acting = [e for e in model.force_elements if not isinstance(e, GroundContact)]
     still = np.zeros_like(state)
+    held = None if distraction is None else _checks.finite("distraction", distraction)
 
-    def residual(x: Array) -> Array:
-        state[DISTRACTION], state[ANTERIOR] = x
-        force = np.zeros_like(state)
-        for element in passive:
-            force += element.generalized_force(0.0, state, still)
-        return np.array([force[DISTRACTION], force[ANTERIOR]]) if passive else x
+    def forces(d: float, a: float) -> Array:
+        state[DISTRACTION], state[ANTERIOR] = d, a
+        total = np.zeros_like(state)
+        for element in acting:
+            total += element.generalized_force(0.0, state, still)
+        return total
 
-    solution = root(residual, np.zeros(2), method="hybr", options={"xtol": 1e-12})
+    if held is None:
+
+        def residual(x: Array) -> Array:
+            total = forces(x[0], x[1])
+            return np.array([total[DISTRACTION], total[ANTERIOR]])
+
+        start = np.zeros(2)
+    else:
+
+        def residual(x: Array) -> Array:
+            return np.array([forces(held, x[0])[ANTERIOR]])
+
+        start = np.zeros(1)
+    solution = root(residual, start, method="hybr", options={"xtol": 1e-12})
     if not np.max(np.abs(residual(solution.x))) < REST_TOLERANCE:  # pragma: no cover
         raise ParameterError("posture", f"the knee finds no rest at it: {solution.message}")
-    d, a = solution.x.tolist()
-    return d, a
+    if held is None:
+        d, a = solution.x.tolist()
+        return d, a
+    return held, float(solution.x[0])
 
 
 def touchdown_state(
@@ -114,9 +134,9 @@ def touchdown_state(
 ) -> tuple[Array, Array]:
     """(q0, qd0) of the human model: just above the floor, falling at √(2 g H).
 
-    The knee's distraction and anterior translation start where its bundles and plateau
-    balance (:func:`knee_at_rest`), or at ``distraction`` [m] if one is given (the anterior
-    translation then still at rest).
+    The knee's distraction and anterior translation start where its forces balance at
+    touchdown, the joint muscles' pull included (:func:`knee_at_rest`); with ``distraction``
+    [m] given, d starts there and a balances alone.
 
     Raises
     ------
@@ -138,9 +158,7 @@ def touchdown_state(
     joints = joint_angles_of(angles, phi)
     q = np.zeros(SIZE)
     q[PITCH], q[ANKLE], q[KNEE], q[HIP] = phi, joints[0], joints[1], joints[2]
-    q[DISTRACTION], q[ANTERIOR] = knee_at_rest(model, q)
-    if distraction is not None:
-        q[DISTRACTION] = _checks.finite("distraction", distraction)
+    q[DISTRACTION], q[ANTERIOR] = knee_at_rest(landing_model(model, q), q, distraction)
     points = model.points(q)
     feet = min(points["heel"][1], points["toe"][1])
     q[Y] = CLEARANCE - feet

@@ -196,7 +196,8 @@ def ligament_peaks(result: SimulationResult, start: int, stop: int) -> dict[str,
 def outcome_of(result: SimulationResult) -> Outcome:
     """The :class:`Outcome` of ``result`` (vectorised over its samples)."""
     strain = result.ligament_strain
-    peak = int(np.argmax(strain))
+    equivalent = result.ligament is not None  # the human model has the four ligaments instead
+    peak = int(np.argmax(strain)) if equivalent else 0
     vertical = result.ground_reaction()[:, 1] / result.body_weight  # [BW]
     top = int(np.argmax(vertical))
     final_q = result.model.segment_angles(result.q[-1]).tolist()
@@ -210,9 +211,9 @@ def outcome_of(result: SimulationResult) -> Outcome:
     angles = result.joint_angles()
     deepest = int(np.argmax(angles[:, 1]))
     return Outcome(
-        peak_ligament_strain=float(strain[peak]),
-        peak_ligament_force=float(np.max(result.ligament_force)),
-        time_of_peak_strain=float(result.t[peak]),
+        peak_ligament_strain=float(strain[peak]) if equivalent else math.nan,
+        peak_ligament_force=float(np.max(result.ligament_force)) if equivalent else math.nan,
+        time_of_peak_strain=float(result.t[peak]) if equivalent else math.nan,
         peak_grf_bw=float(vertical[top]),
         min_grf_bw=float(np.min(vertical)),
         time_of_peak_grf=float(result.t[top] - touchdown),

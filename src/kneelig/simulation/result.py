@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..forces.bundles import KneeBundles
-from ..forces.contact import BoneContact
+from ..forces.contact import BoneContact, PlateauContact
 from ..forces.ground import GroundContact
 from ..forces.ligament import Ligament
 from ..forces.muscles import Muscles
@@ -384,9 +384,11 @@ class SimulationResult:
     @cached_property
     def energies(self) -> Energies:
         """The energy account of the elements that were integrated."""
+        from ..dynamics.knee import BundleKnee  # the knee imports the parameters' modules
+
         p = self.model.parameters
         kinetic = self.model.kinetic_energies(self.q, self.qd)
-        kinds = (Muscles, Ligament, (BoneContact, GroundContact))
+        kinds = (Muscles, (Ligament, BundleKnee), (BoneContact, PlateauContact, GroundContact))
         elastic: dict[Any, Array] = {kind: np.zeros(self.t.size) for kind in (*kinds, None)}
         for element in self.model.force_elements:
             kind = next((k for k in kinds if isinstance(element, k)), None)
@@ -395,7 +397,7 @@ class SimulationResult:
             kinetic=kinetic,
             gravitational=self.model.total_mass * p.gravity * self.com_position[:, 1],
             muscle_elastic=elastic[Muscles],
-            ligament_elastic=elastic[Ligament],
+            ligament_elastic=elastic[kinds[1]],
             contact_elastic=elastic[kinds[2]],
             other_elastic=elastic[None],
             torque_work=self.torque_work,
@@ -452,8 +454,13 @@ class SimulationResult:
             *self._ligament_lines(o),
             *self._acl_line(o),
             f"{'knee' if self.ligament is None else 'ligament'} distraction x: min "
-            f"{1e3 * o.min_x:+.2f} mm, final {1e3 * o.final_x:+.2f} mm (negative: femur and "
-            "tibia overlap)",
+            f"{1e3 * o.min_x:+.2f} mm, final {1e3 * o.final_x:+.2f} mm ("
+            + (
+                "negative: pressed into the plateau's cartilage"
+                if self.ligament is None
+                else "negative: femur and tibia overlap"
+            )
+            + ")",
             f"peak knee flexion {np.rad2deg(o.peak_knee_flexion):.1f}°",
             f"peak vertical ground reaction {o.peak_grf_bw:.2f} BW "
             f"(min {o.min_grf_bw:.2f} BW; 1 BW = {body_weight:.1f} N)",

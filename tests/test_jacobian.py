@@ -156,3 +156,16 @@ def test_an_element_that_reads_more_than_it_declares_is_refused() -> None:
     assert_columns_close(
         model.jacobian_function()(0.0, y), central_differences(model, 0.0, y), 5e-5
     )
+
+
+def test_the_bundle_knee_shows_a_nan_state_in_its_law_and_kernel(landing) -> None:
+    model = landing[0]
+    knee = next(e for e in model.force_elements if type(e).__name__ == "BundleKnee")
+    kernel = kernel_of(knee, SIZE)
+    for index in (DISTRACTION, ANTERIOR, KNEE, SIZE + DISTRACTION, SIZE + ANTERIOR, SIZE + KNEE):
+        s = [0.1] * (2 * SIZE)
+        s[index] = float("nan")
+        q, qd = np.array(s[:SIZE]), np.array(s[SIZE:])
+        law = [*knee.generalized_force(0.0, q, qd), 0.0, float(knee.dissipated_power(q, qd))]
+        np.testing.assert_array_equal(np.isnan(kernel(0.0, [*s, 0.0, 0.0])), np.isnan(law))
+        assert np.isnan(law[KNEE]) and np.isnan(law[-1])

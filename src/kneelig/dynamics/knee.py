@@ -309,6 +309,11 @@ def knee_kernel(
     return kernel
 
 
+def _unknown(pose: Array, rates: Array) -> NDArray[np.bool_]:
+    """Where the knee's pose or rates hold a NaN, (...,)."""
+    return np.asarray(np.isnan(pose).any(axis=-1) | np.isnan(rates).any(axis=-1))
+
+
 @dataclass(frozen=True, eq=False)
 class BundleKnee(ArrayLaw):
     r"""The knee's ligament bundles acting on the human model's knee: flexion, a and d.
@@ -365,6 +370,9 @@ class BundleKnee(ArrayLaw):
             - self.translation_damping * np.asarray(qd, dtype=float)[..., ANTERIOR]
         )
         force[..., DISTRACTION] = self.knees * generalized[..., 2]
+        unknown = _unknown(pose, rates)  # a diverged state shows, not read as a slack knee
+        for i in (KNEE, ANTERIOR, DISTRACTION):
+            force[..., i] = np.where(unknown, math.nan, force[..., i])
         return force
 
     def potential_energy(self, q: ArrayLike) -> Array:
@@ -376,7 +384,8 @@ class BundleKnee(ArrayLaw):
         """The dampers' power [W], both knees, >= 0."""
         pose, rates = self._pose(q, qd)
         damper = self.translation_damping * rates[..., 1] ** 2
-        return np.asarray(self.knees * knee_forces(self.bundles, pose, rates)[2] + damper)
+        power = self.knees * knee_forces(self.bundles, pose, rates)[2] + damper
+        return np.asarray(np.where(_unknown(pose, rates), math.nan, power))
 
     def coordinates_read(self, size: int) -> tuple[int, ...]:
         """The knee's flexion, a and d."""
@@ -387,8 +396,14 @@ class BundleKnee(ArrayLaw):
         require_size(self, size, SIZE, "human model")
         inner, knees, n = knee_kernel(self.bundles), float(self.knees), SIZE
         c_a = float(self.translation_damping)
+        nan = math.nan
+        unknown = (0.0, 0.0, 0.0, 0.0, nan, nan, nan, 0.0, 0.0, nan)
 
         def bundle_knee(t: float, s: Sequence[float]) -> tuple[float, ...]:
+            probe = s[KNEE] + s[ANTERIOR] + s[DISTRACTION]
+            probe += s[n + KNEE] + s[n + ANTERIOR] + s[n + DISTRACTION]
+            if probe != probe:  # NaN somewhere: as the law, NaN out
+                return unknown
             q_phi, q_a, q_d, p_diss = inner(
                 s[KNEE], s[ANTERIOR], s[DISTRACTION], s[n + KNEE], s[n + ANTERIOR],
                 s[n + DISTRACTION],

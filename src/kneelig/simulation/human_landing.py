@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _checks
 from ..dynamics.human_model import HumanLandingModel
 from ..errors import ParameterError
+from ..forces.base import ForceElement
 from ..forces.ground import GroundContact
 from ..forces.human_layout import ANKLE, ANTERIOR, DISTRACTION, HIP, KNEE, PITCH, SIZE, Y
 from ..forces.joint_muscles import JointMuscles
@@ -84,15 +85,16 @@ def knee_at_rest(
     """(d, a) [m] where the knee's forces balance at t = 0 in the posture of ``q``, at rest.
 
     Every element but the ground (the feet are above it): the bundles, the plateau's contact,
-    and the joint muscles at touchdown, whose knee moment already pulls the tibia along the
-    patellar tendon (or the hamstrings) before contact. Their generalized forces on d and a
+    and the joint muscles with their reference posture starting at ``q`` (as in
+    :func:`landing_elements`), whose knee moment already pulls the tibia along the patellar
+    tendon (or the hamstrings) before contact. Their generalized forces on d and a
     vanish (``scipy.optimize.root`` from d = a = 0); with ``distraction`` given, d is held
     there and a alone balances. The knee of the falling leg just before touchdown.
     """
     from scipy.optimize import root
 
     state = np.array(q, dtype=float)
-    acting = [e for e in model.force_elements if not isinstance(e, GroundContact)]
+    acting = [e for e in landing_elements(model, state) if not isinstance(e, GroundContact)]
     still = np.zeros_like(state)
     held = None if distraction is None else _checks.finite("distraction", distraction)
 
@@ -158,7 +160,7 @@ def touchdown_state(
     joints = joint_angles_of(angles, phi)
     q = np.zeros(SIZE)
     q[PITCH], q[ANKLE], q[KNEE], q[HIP] = phi, joints[0], joints[1], joints[2]
-    q[DISTRACTION], q[ANTERIOR] = knee_at_rest(landing_model(model, q), q, distraction)
+    q[DISTRACTION], q[ANTERIOR] = knee_at_rest(model, q, distraction)
     points = model.points(q)
     feet = min(points["heel"][1], points["toe"][1])
     q[Y] = CLEARANCE - feet
@@ -176,13 +178,17 @@ def touchdown_state(
     return q, qd
 
 
-def landing_model(model: HumanLandingModel, q0: Array) -> HumanLandingModel:
-    """``model`` with its joint muscles' reference posture starting at ``q0``'s joint angles."""
+def landing_elements(model: HumanLandingModel, q0: Array) -> tuple[ForceElement, ...]:
+    """``model``'s elements, its joint muscles' reference posture starting at ``q0``'s angles."""
     ankle, knee, hip = model.joint_angles(q0).tolist()
     touchdown = (ankle, knee, hip)
-    elements = tuple(
+    return tuple(
         replace(e, touchdown=touchdown) if isinstance(e, JointMuscles) else e
         for e in model.force_elements
     )
-    landing: HumanLandingModel = model.with_elements(elements)
+
+
+def landing_model(model: HumanLandingModel, q0: Array) -> HumanLandingModel:
+    """``model`` with its joint muscles' reference posture starting at ``q0``'s joint angles."""
+    landing: HumanLandingModel = model.with_elements(landing_elements(model, q0))
     return landing

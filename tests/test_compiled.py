@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from kneelig.dynamics.chain import differenced_rows, moved_states
+from kneelig.errors import ParameterError
 from kneelig.forces import compiled as compiled_module
+from kneelig.forces.base import CompiledKernel, check_kernel, compiled_law, kernel_of
 from kneelig.forces.compiled import compiled, summed
 from kneelig.forces.contact import plateau_law
 from kneelig.forces.ground import ground_law
+from kneelig.forces.linear_spring import LinearSpring
 
 
 def test_a_function_is_compiled_once_a_process() -> None:
@@ -61,3 +65,31 @@ def test_the_jacobian_helpers_move_each_entry_and_assemble_the_rows() -> None:
     symmetric = np.array([[2.0, 0.5], [0.5, 3.0]])
     np.testing.assert_allclose(jacobian[2:4, :4], symmetric @ a + np.hstack([d_q, d_v]), rtol=1e-9)
     np.testing.assert_allclose(jacobian[4:, :4], b, rtol=1e-9)
+
+
+def carrying_spring_law(t: float, states: np.ndarray, p: np.ndarray, out: np.ndarray) -> None:
+    """A spring on coordinate 5 whose loop carries a value from one state into the next."""
+    carried = 0.0
+    for row in range(states.shape[0]):
+        out[row, 5] += -p[0] * states[row, 5] + carried
+        carried = states[row, 5]  # the bug: the next state's force sees this one's q5
+
+
+class CarryingSpring(LinearSpring):
+    """A linear spring whose compiled law is right one state a call and wrong in a batch."""
+
+    def compiled_kernel(self, size: int) -> CompiledKernel:
+        return compiled_law(carrying_spring_law, [self.stiffness[0][0]])
+
+
+def test_a_law_that_carries_a_value_between_the_states_of_a_batch_is_refused() -> None:
+    spring = dict(coordinates=(5,), rest=(0.0,), preload=(0.0,), damping=((0.0,),))
+    right = LinearSpring(stiffness=((100.0,),), **spring)  # type: ignore[arg-type]
+    check_kernel("spring", right, kernel_of(right, 8), 8)  # its own law: one state or many
+    carrying = CarryingSpring(stiffness=((100.0,),), **spring)  # type: ignore[arg-type]
+    state = np.zeros(8), np.zeros(8)
+    state[0][5] = 0.01
+    single = kernel_of(carrying, 8)(0.0, [*state[0], *state[1], 0.0, 0.0])
+    assert single[5] == pytest.approx(-1.0)  # one state a call: the readable law's value
+    with pytest.raises(ParameterError, match="carries a value from one state of its loop"):
+        check_kernel("spring", carrying, kernel_of(carrying, 8), 8)

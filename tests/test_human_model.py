@@ -15,6 +15,7 @@ from kneelig.body.human import HumanParameters
 from kneelig.dynamics.human_model import HumanLandingModel
 from kneelig.dynamics.human_urdf import human_urdf_string
 from kneelig.forces.base import kernel_of
+from kneelig.simulation.outcome import EARLY_WINDOW
 
 ROOT = Path(__file__).resolve().parents[1]
 URDF = ROOT / "urdf" / "kneelig_human.urdf"
@@ -165,6 +166,17 @@ def test_joint_outcomes_have_their_signs(landing) -> None:
     o = landing.outcome()
     assert o.absorbed_work_knee > 0.0 and o.peak_knee_extensor_moment > 0.0
     assert np.min(powers[:, 1]) < 0.0  # the knee extensors absorb the landing
+
+
+def test_the_early_knee_moment_is_the_peak_of_the_first_40_ms(landing) -> None:
+    o = landing.outcome()
+    after = landing.t - landing.touchdown_time
+    knee = landing.joint_moments()[:, 1] / landing.model.body_mass
+    early = (after >= 0.0) & (after <= EARLY_WINDOW)
+    assert EARLY_WINDOW == 0.040 and early.sum() > 10  # Harato et al. 2021's window, sampled
+    assert o.early_knee_extensor_moment == np.max(knee[early])
+    assert 0.0 < o.early_knee_extensor_moment <= o.peak_knee_extensor_moment
+    assert o.early_knee_extensor_moment < np.max(knee[after <= 0.2])  # a window, not the peak
 
 
 @pytest.mark.parametrize(

@@ -35,9 +35,14 @@ def test_calibration_refuses_a_grid_where_nothing_stands_up() -> None:
         validation.calibrate(grid=((math.radians(90.0),), (0.11,), (0.4,)))  # does not stand up
 
 
-def test_five_rows_are_within_their_ranges_and_the_readme_says_so(rows) -> None:
+def test_six_rows_are_within_their_ranges_and_the_readme_says_so(rows) -> None:
     within = [r for r in rows if r.within]  # the others are reported in the README, not hidden
     assert sorted((r.source, r.quantity.split(" (")[0], r.differs) for r in within) == [
+        (
+            "Harato2021",
+            "early peak knee moment",
+            "drop vertical jump; height not given (0.45 m used)",
+        ),
         (
             "Harato2021",
             "peak knee flexion",
@@ -65,11 +70,13 @@ def test_five_rows_are_within_their_ranges_and_the_readme_says_so(rows) -> None:
         ),
     ]
     text = " ".join(README.read_text().split())
-    assert "five of the 19 published ranges hold the model's value" in text
+    assert "six of the 20 published ranges hold the model's value" in text
     counts = validation.summary(rows)
-    assert counts["ranges"] == 19 and counts["like_for_like_ranges"] == 0
-    assert "None of the 19 is like for like" in text
-    by_source = {r.source: r for r in within}
+    assert counts["ranges"] == 20 and counts["like_for_like_ranges"] == 0
+    assert "None of the 20 is like for like" in text
+    (early,) = [r for r in within if r.quantity.startswith("early")]
+    assert f"the model's is {early.model:.2f} N m/kg at 0.45 m" in text
+    by_source = {r.source: r for r in within if r is not early}
     assert f"the model's is {by_source['Taylor2011'].model:.1f} %)" in text
     assert f"the model's is {by_source['Torry2011a'].model:.2f})" in text
     assert f"the model's is {by_source['Tamura2021'].model:.2f})" in text

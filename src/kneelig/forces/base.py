@@ -277,6 +277,9 @@ def check_kernel(name: str, element: ForceElement, kernel: Kernel, size: int) ->
       method that a result's ground reaction calls) must equal
       :meth:`~ForceElement.generalized_force` state by state. This catches a subclass that
       overrides only the one-state law.
+    - A compiled law (:meth:`~ForceElement.compiled_kernel`) must give each state of a batch
+      what it gives that state alone (the Jacobian's batches): this catches a law that carries
+      a value from one state of its loop into the next.
 
     ``kernel`` is the element's own or :func:`kernel_of`'s wrapper of its readable methods.
     """
@@ -344,6 +347,39 @@ def check_kernel(name: str, element: ForceElement, kernel: Kernel, size: int) ->
         assert force is not None  # checked with the kernel's values above
         _check_trajectory(name, element, states, force)
         _check_coordinates_read(name, element, kernel, states, size)
+        _check_batch(name, element, states, size)
+
+
+def _check_batch(name: str, element: ForceElement, states: list[State], size: int) -> None:
+    """A compiled law must give each state of a batch what it gives that state alone.
+
+    The model's Jacobian evaluates its moved states in one call
+    (:class:`~kneelig.dynamics.chain.JointSpaceDynamics`); a law that carries a value from one
+    state into the next (a name of its time terms reused inside its loop, say) agrees with the
+    readable law one state a call and is wrong there. At each check state's time, the batch of
+    all check states against each of them alone (:func:`_disagreeing`).
+    """
+    if element.kernel(size) is not None:
+        return
+    law = element.compiled_kernel(size)
+    if law is None:
+        return
+    function, parameters = law
+    rows = np.array([[*q, *qd] for _, q, qd in states], dtype=float)
+    for t, _, _ in states:
+        batch, alone = np.zeros((len(rows), size + 2)), np.zeros((len(rows), size + 2))
+        function(float(t), rows, parameters, batch)
+        for index in range(len(rows)):
+            function(float(t), rows[index : index + 1], parameters, alone[index : index + 1])
+        bad = _disagreeing(batch, alone)
+        if bad is not None:
+            raise ParameterError(
+                name,
+                f"the compiled law of {type(element).__name__} gives state {bad} of a batch of "
+                f"{len(rows)} at t = {float(t)!r} another value than alone ({batch[bad].tolist()} "
+                f"against {alone[bad].tolist()}): it carries a value from one state of its "
+                "loop into the next",
+            )
 
 
 def _check_coordinates_read(

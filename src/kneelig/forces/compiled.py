@@ -33,8 +33,8 @@ check against the readable laws fails), it does not use them.
 
 numba does the job better than hand-written C or Cython would here: the law stays Python, one
 copy, read and tested as Python, and needs no build step. When a model is built each compiled
-law is checked against its element's readable law like any kernel
-(:func:`~kneelig.forces.base.check_kernel`).
+law is checked against its element's readable law like any kernel, and over a batch of
+states against each state alone (:func:`~kneelig.forces.base.check_kernel`).
 """
 
 from __future__ import annotations

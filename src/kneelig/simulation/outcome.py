@@ -22,6 +22,10 @@ from ..dynamics.chain import ChainModel
 if TYPE_CHECKING:
     from .result import SimulationResult
 
+EARLY_WINDOW = 0.040
+"""The early landing phase [s after touchdown] of :attr:`Outcome.early_knee_extensor_moment`:
+the first 40 ms, where ACL injuries are thought to occur (Harato et al. 2021's window)."""
+
 RECOVERY_TOLERANCE = ChainModel.recovery_tolerance
 """The paper's model's recovery tolerance [rad] (1°): a posture counts as recovered when every
 |θ_i| is within the model's ``recovery_tolerance`` of upright (5° for the human model)."""
@@ -62,6 +66,10 @@ class Outcome:
     """The same at the hip [J/kg]."""
     peak_knee_extensor_moment: float
     """Largest net knee extensor moment per kg of body mass [N m/kg] (both legs)."""
+    early_knee_extensor_moment: float
+    """The same within :data:`EARLY_WINDOW` s after touchdown [N m/kg] (both legs): the
+    early-landing knee moment that ACL studies read (Harato et al. 2021: its peak within 40 ms
+    of initial contact; NaN without a touchdown)."""
     peak_anterior_tibial_translation: float
     """Largest anterior tibial translation since touchdown [m], touchdown to the lowest COM
     (zero for the paper's model)."""
@@ -246,6 +254,8 @@ def outcome_of(result: SimulationResult) -> Outcome:
     work = absorbed_work(result.t, result.joint_powers(), start, lowest) / mass
     angles = result.joint_angles()
     deepest = int(np.argmax(angles[:, 1]))
+    knee_moment = result.joint_moments()[:, 1] / mass
+    early = (result.t >= touchdown) & (result.t <= touchdown + EARLY_WINDOW)
     return Outcome(
         peak_ligament_strain=float(strain[peak]) if equivalent else math.nan,
         peak_ligament_force=float(np.max(result.ligament_force)) if equivalent else math.nan,
@@ -260,7 +270,8 @@ def outcome_of(result: SimulationResult) -> Outcome:
         absorbed_work_ankle=float(work[0]),
         absorbed_work_knee=float(work[1]),
         absorbed_work_hip=float(work[2]),
-        peak_knee_extensor_moment=float(np.max(result.joint_moments()[:, 1]) / mass),
+        peak_knee_extensor_moment=float(np.max(knee_moment)),
+        early_knee_extensor_moment=float(np.max(knee_moment[early])) if early.any() else math.nan,
         **ligament_peaks(result, start, lowest),
         **knee_force_peaks(result, start, lowest),
         recovered=result.recovered,

@@ -83,6 +83,7 @@ QUANTITIES: dict[str, tuple[str, float]] = {
     "time of peak ACL strain after initial contact": ("time_of_peak_acl_strain", 1.0),
     "peak anterior tibial translation during landing": ("peak_anterior_tibial_translation", 1e3),
     "peak knee extensor moment": ("peak_knee_extensor_moment", 1.0),
+    "early peak knee moment": ("early_knee_extensor_moment", 1.0),
     "peak knee compression force (inverse dynamics": ("peak_joint_compression_bw", 2.0),
 }
 """Published quantity (prefix of the table's ``quantity``) -> (outcome field, factor to the

@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 
 import kneelig
-from kneelig.studies import choices
+from kneelig.forces.human_layout import PITCH
+from kneelig.forces.joint_muscles import com_offset
+from kneelig.studies import choices, validation
 from kneelig.studies.validation import DURATION
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -53,3 +55,35 @@ def test_the_readme_states_what_they_move(frame) -> None:
     knee = by.loc["touchdown knee 13.9° (Torry's mean)"]
     assert f"knee flexes only to {math.degrees(knee['peak_knee_flexion']):.0f}°" in text
     assert f"absorbs {knee['absorbed_work_knee']:.2f} J/kg" in text
+
+
+def test_a_balanced_shank_keeps_the_ankle_plantarflexor_and_the_readme_says_so(frame) -> None:
+    subject = kneelig.HumanParameters.physiological()
+    body = subject.joint_muscles.balance.body
+    text = " ".join(README.read_text(encoding="utf-8").split())
+    ankle, pitch, hip = {}, {}, {}
+    for name, posture in (
+        ("vertical", choices.TOUCHDOWN),
+        ("balanced", choices._shank_at(choices.BALANCED_SHANK)),
+    ):
+        landing = validation.study_landing(subject, choices.HEIGHT, DURATION, posture)
+        offset = com_offset(body, landing.q[0], landing.qd[0])[0]
+        assert abs(offset) < 0.006 if name == "balanced" else offset < -0.06  # 7 cm behind
+        after = landing.t - landing.touchdown_time
+        moment = landing.joint_moments()[:, 0] / subject.mass  # plantarflexor positive
+        ankle[name] = moment[(after > 0.02) & (after < 0.3)].min()
+        pitch[name] = math.degrees(landing.q[(after > 0.0) & (after < 0.3), PITCH].min())
+        hip[name] = landing.outcome().absorbed_work_hip
+    assert ankle["balanced"] > 0.0 > ankle["vertical"]
+    assert pitch["balanced"] > -3.0 > -10.0 > pitch["vertical"]  # no tip onto the heel
+    assert (
+        f"at least {ankle['balanced']:.2f} N m/kg after 20 ms, against {ankle['vertical']:.2f}"
+        in text
+    )
+    assert f"(by {-pitch['balanced']:.1f}°, against {-pitch['vertical']:.1f}°)" in text
+    assert f"the hip takes {hip['balanced']:.2f} against {hip['vertical']:.2f}" in text
+    by = frame.set_index("choice")
+    row = by.loc["touchdown shank 3.9° forward (the COM over the foot's middle)"]
+    assert f"absorbs {row['absorbed_work_knee']:.2f} J/kg" in text
+    assert f"the ACL peaks at {100 * row['peak_acl_strain']:.1f} %" in text
+    assert row["absorbed_work_knee"] < 0.8 * frame.iloc[0]["absorbed_work_knee"]  # the fit lost

@@ -24,7 +24,7 @@ from ..body.human import REFLEX_DELAY, HumanParameters
 from ..dynamics.human_model import HumanLandingModel
 from ..dynamics.knee import BundleKnee
 from ..forces.contact import PlateauContact
-from ..simulation.human_landing import TOUCHDOWN, TOUCHDOWN_FOOT, TOUCHDOWN_HIP
+from ..simulation.human_landing import TOUCHDOWN, TOUCHDOWN_FOOT, TOUCHDOWN_HIP, TOUCHDOWN_KNEE
 from ..simulation.landing import simulate_landing
 from . import markdown
 from .markdown import LEFT, RIGHT
@@ -71,9 +71,23 @@ def _elements(
 
 
 def _knee_at(flexion_deg: float) -> tuple[float, float, float]:
-    """The default touchdown posture with the knee at ``flexion_deg``, the hip kept."""
-    knee = math.radians(flexion_deg)
-    return (TOUCHDOWN[0], knee, TOUCHDOWN_HIP - knee)
+    """The default touchdown posture with the knee at ``flexion_deg``, the shank and hip kept."""
+    shank, knee = TOUCHDOWN[0], math.radians(flexion_deg)
+    return (shank, knee - shank, TOUCHDOWN_HIP - knee + shank)
+
+
+BALANCED_SHANK = math.radians(3.9)
+"""θ1 [rad] that puts the whole body's COM over the middle of the foot's support (heel to
+metatarsal heads, the ankle balance's target) at the default touchdown's knee, hip and foot
+pitch: 3.87° for every subject with the knee's translations at zero (the segments scale with
+height), within 6 mm of it at the knee's rest at touchdown. The default's vertical shank
+(kneelig's choice) puts the COM about 7 cm behind it, and a drop with no horizontal speed
+lands in place only with the COM over its support."""
+
+
+def _shank_at(shank: float) -> tuple[float, float, float]:
+    """The default touchdown posture with the shank ``shank`` [rad] forward, knee and hip kept."""
+    return (shank, TOUCHDOWN_KNEE - shank, TOUCHDOWN_HIP - TOUCHDOWN_KNEE + shank)
 
 
 def _muscles(**changes: Any) -> Callable[[HumanLandingModel], HumanLandingModel]:
@@ -102,6 +116,11 @@ CHOICES: tuple[Choice, ...] = (
     Choice("touchdown foot pitch 40°", "35°", foot_angle=math.radians(40.0)),
     Choice(
         "touchdown knee 13.9° (Torry's mean)", "23.1° (their mean + 1 SD)", posture=_knee_at(13.9)
+    ),
+    Choice(
+        "touchdown shank 3.9° forward (the COM over the foot's middle)",
+        "0° (vertical: the COM 7 cm behind it)",
+        posture=_shank_at(BALANCED_SHANK),
     ),
     Choice("extensors-only clamp off", "width 0.02 strengths", _muscles(extensor_clamp=0.0)),
     Choice(

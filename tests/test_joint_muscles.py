@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 import kneelig
+from kneelig.body.human import body_geometry
 from kneelig.forces.base import kernel_from_compiled
 from kneelig.forces.human_layout import ANTERIOR, DISTRACTION, HIP, SIZE
 from kneelig.forces.joint_muscles import (
@@ -192,6 +193,28 @@ def test_the_ankles_window_widens_with_the_load_the_foot_stands_on(subject) -> N
     softer = dataclasses.replace(subject, ground=dataclasses.replace(ground, stiffness=1.0e7))
     assert softer.joint_muscles.balance.ground is softer.ground
     assert dataclasses.replace(balance, ground=None).load(q, qd) == weight
+
+
+def test_the_muscles_hold_the_subjects_own_body_after_a_replace(subject) -> None:
+    # the gravity support and the balance hold the chain's masses, lengths and g
+    q = np.zeros(SIZE)
+    q[HIP] = 0.6  # the trunk forward: every joint holds a moment
+    on_mars = dataclasses.replace(subject, gravity=3.71)
+    own = body_geometry(on_mars.segments, on_mars.foot, 3.71)
+    assert on_mars.joint_muscles.gravity_support == own == on_mars.joint_muscles.balance.body
+    np.testing.assert_allclose(
+        gravity_torques(on_mars.joint_muscles.gravity_support, q),
+        3.71 / subject.gravity * gravity_torques(subject.joint_muscles.gravity_support, q),
+        rtol=1e-12,
+    )
+    foot, *above = subject.segments
+    lighter = dataclasses.replace(
+        subject, segments=(foot, *(dataclasses.replace(s, mass=0.5 * s.mass) for s in above))
+    )
+    assert lighter.joint_muscles.balance.body.masses[1:] == tuple(0.5 * m for m in own.masses[1:])
+    assert lighter.joint_muscles.balance.ground is lighter.ground
+    unchanged = dataclasses.replace(subject, height=subject.height)
+    assert unchanged.joint_muscles is subject.joint_muscles  # nothing to rebind: the same law
 
 
 def test_the_blend_and_the_window_follow_minimum_jerk_paths(subject) -> None:

@@ -277,7 +277,9 @@ class HumanParameters:
     Attributes
     ----------
     mass, height
-        The subject's body mass [kg] and height [m].
+        The subject's body mass [kg] and height [m]. 1 BW is ``mass`` × g; the chain's masses
+        are the :attr:`segments`' (:meth:`physiological` builds both from a subject: a
+        ``replace`` of ``mass`` alone changes the body weight, not the chain or the strengths).
     segments
         (foot, shank, thigh, trunk), both legs lumped.
     foot
@@ -285,7 +287,9 @@ class HumanParameters:
     ground
         Heel and metatarsal-head contact with the floor.
     joint_muscles
-        Net joint torques at ankle, knee and hip.
+        Net joint torques at ankle, knee and hip. Their gravity support and balance hold this
+        subject's segments, foot and g, and the ankle's window its ground, also after a
+        ``replace`` of those (:meth:`_bind_joint_muscles`).
     ligament
         The equivalent knee ligament (Stanev et al. 2016, as the paper's model).
     bone_contact
@@ -329,11 +333,7 @@ class HumanParameters:
         ):
             if not isinstance(getattr(self, name), kind):
                 raise _checks.ParameterError(name, f"must be a {kind.__name__}")
-        balance = self.joint_muscles.balance
-        if balance is not None and balance.ground not in (None, self.ground):
-            # the ankle's window bears the subject's own floor, also after a replace(ground=)
-            bound = replace(balance, ground=self.ground)
-            object.__setattr__(self, "joint_muscles", replace(self.joint_muscles, balance=bound))
+        self._bind_joint_muscles()
         if self.bone_contact is not None and not isinstance(self.bone_contact, BoneContact):
             raise _checks.ParameterError("bone_contact", "must be a BoneContact or None")
         if self.ligament is not None and not isinstance(self.ligament, Ligament):
@@ -346,6 +346,29 @@ class HumanParameters:
                     f"must be {DISTRACTION} (the human model's knee distraction), got "
                     f"{element.coordinate}",
                 )
+
+    def _bind_joint_muscles(self) -> None:
+        """Keep the joint muscles' body and floor the subject's own, also after a replace.
+
+        The gravity support and the balance hold the chain's masses and lengths and g
+        (:func:`body_geometry` of :attr:`segments`, :attr:`foot` and :attr:`gravity`), the
+        ankle's window the subject's :attr:`ground`: after ``replace(p, gravity=...)``,
+        ``segments=`` or ``ground=`` they follow. Their gains and strengths stay as given
+        (:meth:`physiological` scales them with a new subject's mass and height).
+        """
+        muscles = self.joint_muscles
+        own = body_geometry(self.segments, self.foot, self.gravity)
+        support, balance = muscles.gravity_support, muscles.balance
+        if support is not None and support != own:
+            support = own
+        if balance is not None and (
+            balance.body != own or balance.ground not in (None, self.ground)
+        ):
+            floor = None if balance.ground is None else self.ground
+            balance = replace(balance, body=own, ground=floor)
+        if support is not muscles.gravity_support or balance is not muscles.balance:
+            bound = replace(muscles, gravity_support=support, balance=balance)
+            object.__setattr__(self, "joint_muscles", bound)
 
     @classmethod
     def physiological(

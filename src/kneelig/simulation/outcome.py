@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 EARLY_WINDOW = 0.040
 """The early landing phase [s after touchdown] of :attr:`Outcome.early_knee_extensor_moment`:
-the first 40 ms, where ACL injuries are thought to occur (Harato et al. 2021's window)."""
+the first 40 ms, the window of Harato et al. (2021)'s early knee moment."""
 
 RECOVERY_TOLERANCE = ChainModel.recovery_tolerance
 """The paper's model's recovery tolerance [rad] (1°): a posture counts as recovered when every
@@ -67,9 +67,8 @@ class Outcome:
     peak_knee_extensor_moment: float
     """Largest net knee extensor moment per kg of body mass [N m/kg] (both legs)."""
     early_knee_extensor_moment: float
-    """The same within :data:`EARLY_WINDOW` s after touchdown [N m/kg] (both legs): the
-    early-landing knee moment that ACL studies read (Harato et al. 2021: its peak within 40 ms
-    of initial contact; NaN without a touchdown)."""
+    """The same within :data:`EARLY_WINDOW` s after touchdown [N m/kg] (both legs), as Harato
+    et al. (2021) read it (the peak within 40 ms of initial contact; NaN without a touchdown)."""
     peak_anterior_tibial_translation: float
     """Largest anterior tibial translation since touchdown [m], touchdown to the lowest COM
     (zero for the paper's model)."""

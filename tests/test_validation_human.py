@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from pathlib import Path
@@ -195,3 +196,31 @@ def test_the_readme_states_the_knee_and_hip_moments_gap() -> None:
     assert moments[:, 1].max() > 3.0  # then the extensors brake the squat
     text = " ".join(README.read_text().split())
     assert "knee and hip extensor moments are nearly zero from about 22 to 49 ms" in text
+
+
+def test_the_contacts_give_is_reported_against_a_heel_pads_thickness() -> None:
+    subject = kneelig.HumanParameters.physiological()
+    depths = {}
+    for h in validation.HEIGHTS:
+        landing = validation.study_landing(subject, h, validation.DURATION)
+        model = landing.model
+        deepest = -min(
+            min(model.points(q)["heel"][1], model.points(q)["toe"][1]) for q in landing.q
+        )
+        depths[h] = landing.outcome().peak_ground_penetration
+        assert depths[h] == pytest.approx(deepest, rel=1e-9, abs=1e-12)
+    text = " ".join(README.read_text().split())
+    mm = ", ".join(f"{1e3 * depths[h]:.1f}" for h in validation.HEIGHTS[:-1])
+    assert f"sink up to {mm} and {1e3 * depths[0.6]:.1f} mm into the floor at 0.3, 0.45" in text
+    assert all(d > 0.0245 for d in depths.values())  # beyond a heel pad's 12.5-24.5 mm
+    # a softer contact lowers the forefoot's peak but sinks further
+    softer = dataclasses.replace(
+        subject,
+        ground=dataclasses.replace(subject.ground, stiffness=0.1 * subject.ground.stiffness),
+    )
+    soft = validation.landing_outcome(softer, 0.45)
+    firm = validation.landing_outcome(subject, 0.45)
+    assert soft.peak_grf_bw < 0.6 * firm.peak_grf_bw
+    assert soft.peak_ground_penetration > 1.5 * firm.peak_ground_penetration
+    paper = kneelig.simulate_landing(kneelig.Parameters.paper(), 0.45, check_plausibility=False)
+    assert math.isnan(paper.outcome().peak_ground_penetration)

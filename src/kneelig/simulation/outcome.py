@@ -18,6 +18,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from ..dynamics.chain import ChainModel
+from ..forces.ground import GroundContact
 
 if TYPE_CHECKING:
     from .result import SimulationResult
@@ -109,6 +110,10 @@ class Outcome:
     peak_tibial_shear_bw: float
     """Largest anterior force across one knee on the tibia [BW], the same window: the proximal
     tibial anterior shear of inverse-dynamics landing studies (NaN for the paper's model)."""
+    peak_ground_penetration: float
+    """Deepest of the foot's contact points below the floor over the landing [m]: the
+    compliant contact's deformation, which a heel pad and a shoe take in a person (0 if the
+    feet never touch; NaN for the paper's model, whose foot is fixed)."""
     recovered: bool
     """Whether every |θ_i| is within the model's ``recovery_tolerance`` of upright at the end."""
     recovery_time: float
@@ -236,6 +241,13 @@ def knee_force_peaks(result: SimulationResult, start: int, stop: int) -> dict[st
     }
 
 
+def ground_penetration(result: SimulationResult) -> float:
+    """The deepest contact point below the floor over ``result`` [m] (NaN without a ground)."""
+    grounds = [e for e in result.model.force_elements if isinstance(e, GroundContact)]
+    depths = [float(np.max(g.point_forces(result.q, result.qd)["depth"])) for g in grounds]
+    return max(depths) if depths else math.nan
+
+
 def outcome_of(result: SimulationResult) -> Outcome:
     """The :class:`Outcome` of ``result`` (vectorised over its samples)."""
     strain = result.ligament_strain
@@ -273,6 +285,7 @@ def outcome_of(result: SimulationResult) -> Outcome:
         early_knee_extensor_moment=float(np.max(knee_moment[early])) if early.any() else math.nan,
         **ligament_peaks(result, start, lowest),
         **knee_force_peaks(result, start, lowest),
+        peak_ground_penetration=ground_penetration(result),
         recovered=result.recovered,
         recovery_time=recovery_time(
             result.t, result.model.segment_angles(result.q), result.model.recovery_tolerance

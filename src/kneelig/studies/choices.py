@@ -70,10 +70,14 @@ def _elements(
     return model
 
 
+def _hip_kept(shank: float, knee: float) -> tuple[float, float, float]:
+    """(θ1, θ2, θ3) [rad] for a shank lean θ1 and knee flexion θ1 + θ2, the default hip kept."""
+    return (shank, knee - shank, TOUCHDOWN_HIP - knee + shank)
+
+
 def _knee_at(flexion_deg: float) -> tuple[float, float, float]:
     """The default touchdown posture with the knee at ``flexion_deg``, the shank and hip kept."""
-    shank, knee = TOUCHDOWN[0], math.radians(flexion_deg)
-    return (shank, knee - shank, TOUCHDOWN_HIP - knee + shank)
+    return _hip_kept(TOUCHDOWN[0], math.radians(flexion_deg))
 
 
 BALANCED_SHANK = math.radians(3.9)
@@ -87,7 +91,7 @@ lands in place only with the COM over its support."""
 
 def _shank_at(shank: float) -> tuple[float, float, float]:
     """The default touchdown posture with the shank ``shank`` [rad] forward, knee and hip kept."""
-    return (shank, TOUCHDOWN_KNEE - shank, TOUCHDOWN_HIP - TOUCHDOWN_KNEE + shank)
+    return _hip_kept(shank, TOUCHDOWN_KNEE)
 
 
 def _muscles(**changes: Any) -> Callable[[HumanLandingModel], HumanLandingModel]:
